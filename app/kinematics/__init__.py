@@ -1,0 +1,27 @@
+"""Pendant's kinematics core: plain functions over numpy arrays (SI: metres, radians), compiled single-configuration
+kernels; it imports nothing else of app."""
+
+from .chain import DHRow, DHTable, Joint, Mimic, Robot, Units
+from .dh import convert, robot_from_dh, to_modified, to_standard
+from .fk import fk, fk_frames, fk_positions
+from .jacobian import condition_number, derive_mask, jacobian, manipulability
+
+__all__ = [
+    "DHRow",
+    "DHTable",
+    "Joint",
+    "Mimic",
+    "Robot",
+    "Units",
+    "condition_number",
+    "convert",
+    "derive_mask",
+    "fk",
+    "fk_frames",
+    "fk_positions",
+    "jacobian",
+    "manipulability",
+    "robot_from_dh",
+    "to_modified",
+    "to_standard",
+]

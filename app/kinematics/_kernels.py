@@ -1,0 +1,170 @@
+"""Compiled single-configuration kernels (numba): forward kinematics, link frames, geometric Jacobian.
+
+One configuration through numpy's array machinery costs ~100 µs (a few hundred tiny calls); these kernels do the same
+work in ~1 µs, which is what IK on every drag event needs. The batch paths stay in numpy (fk.py).
+
+A chain is packed into one float array `P` (nj, 28) so a call passes few arguments (numba checks each one):
+    P[i, 0:12]  pre  (3 × 4, row-major)     P[i, 12:24] post (3 × 4)
+    P[i, 24]    1.0 if prismatic            P[i, 25] coordinate index src   P[i, 26] mult   P[i, 27] add
+with joint value v_i = mult · q[src] + add, and `BT` (2, 4, 4) = base, tool. Frames are 3 × 4 (last row implicit).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .chain import CompiledChain
+
+
+def pack(c: CompiledChain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(P (nj, 28), path (k,) int64, BT (2, 4, 4)) for the kernels."""
+    nj = c.pre.shape[0]
+    P = np.zeros((nj, 28))
+    P[:, 0:12] = c.pre.reshape(nj, 12)
+    P[:, 12:24] = c.post.reshape(nj, 12)
+    P[:, 24] = c.prismatic
+    P[:, 25] = c.src
+    P[:, 26] = c.mult
+    P[:, 27] = c.add
+    return P, np.ascontiguousarray(c.path), np.stack([c.base, c.tool])
+
+
+@njit(cache=True, inline="always")
+def _mul_const(T, P, i, at):  # pragma: no cover - compiled
+    """T (3, 4) <- T · M where M is the 3 × 4 block stored at P[i, at:at+12]."""
+    for r in range(3):
+        t0, t1, t2, t3 = T[r, 0], T[r, 1], T[r, 2], T[r, 3]
+        for c in range(4):
+            v = t0 * P[i, at + c] + t1 * P[i, at + 4 + c] + t2 * P[i, at + 8 + c]
+            if c == 3:
+                v += t3
+            T[r, c] = v
+
+
+@njit(cache=True, inline="always")
+def _mul_full(T, M):  # pragma: no cover - compiled
+    """T (3, 4) <- T · M for a (4, 4) rigid M."""
+    for r in range(3):
+        t0, t1, t2, t3 = T[r, 0], T[r, 1], T[r, 2], T[r, 3]
+        for c in range(4):
+            v = t0 * M[0, c] + t1 * M[1, c] + t2 * M[2, c]
+            if c == 3:
+                v += t3
+            T[r, c] = v
+
+
+@njit(cache=True, inline="always")
+def _motion(T, P, i, q):  # pragma: no cover - compiled
+    """T <- T · Rz(v) or T · Tz(v), v the joint value of joint i."""
+    v = P[i, 26] * q[int(P[i, 25])] + P[i, 27]
+    if P[i, 24] > 0.5:
+        for r in range(3):
+            T[r, 3] += v * T[r, 2]
+    else:
+        c = math.cos(v)
+        s = math.sin(v)
+        for r in range(3):
+            x, y = T[r, 0], T[r, 1]
+            T[r, 0] = c * x + s * y
+            T[r, 1] = c * y - s * x
+
+
+@njit(cache=True)
+def fk_tip(P, path, BT, q, out):  # pragma: no cover - compiled
+    """out (4, 4) <- base · Π A_i(q) along path · tool."""
+    T = np.empty((3, 4))
+    for r in range(3):
+        for c in range(4):
+            T[r, c] = BT[0, r, c]
+    for k in range(path.shape[0]):
+        i = path[k]
+        _mul_const(T, P, i, 0)
+        _motion(T, P, i, q)
+        _mul_const(T, P, i, 12)
+    _mul_full(T, BT[1])
+    for r in range(3):
+        for c in range(4):
+            out[r, c] = T[r, c]
+    out[3, 0] = 0.0
+    out[3, 1] = 0.0
+    out[3, 2] = 0.0
+    out[3, 3] = 1.0
+
+
+@njit(cache=True)
+def fk_all(P, parent, BT, q, out):  # pragma: no cover - compiled
+    """out[0 : nj + 1] (4, 4) <- base, frame_1 … frame_nj, each frame after its parent's; out[nj + 1] (the tool
+    frame) is left to the caller."""
+    nj = P.shape[0]
+    T = np.empty((3, 4))
+    for r in range(4):
+        for c in range(4):
+            out[0, r, c] = BT[0, r, c]
+    for i in range(nj):
+        p = parent[i] + 1  # index in out of the parent frame
+        for r in range(3):
+            for c in range(4):
+                T[r, c] = out[p, r, c]
+        _mul_const(T, P, i, 0)
+        _motion(T, P, i, q)
+        _mul_const(T, P, i, 12)
+        for r in range(3):
+            for c in range(4):
+                out[i + 1, r, c] = T[r, c]
+        out[i + 1, 3, 0] = 0.0
+        out[i + 1, 3, 1] = 0.0
+        out[i + 1, 3, 2] = 0.0
+        out[i + 1, 3, 3] = 1.0
+
+
+@njit(cache=True)
+def jacobian_world(P, path, BT, q, T_out, J):  # pragma: no cover - compiled
+    """J (6, n) <- geometric Jacobian at the tool point in world axes (rows vx vy vz wx wy wz); T_out (4, 4) <- fk.
+
+    Column j sums over the path joints driven by coordinate j (mimic joints add mult × their own column).
+    """
+    k = path.shape[0]
+    axes = np.empty((k, 3))
+    orig = np.empty((k, 3))
+    T = np.empty((3, 4))
+    for r in range(3):
+        for c in range(4):
+            T[r, c] = BT[0, r, c]
+    for m in range(k):
+        i = path[m]
+        _mul_const(T, P, i, 0)
+        for r in range(3):
+            axes[m, r] = T[r, 2]
+            orig[m, r] = T[r, 3]
+        _motion(T, P, i, q)
+        _mul_const(T, P, i, 12)
+    _mul_full(T, BT[1])
+    for r in range(3):
+        for c in range(4):
+            T_out[r, c] = T[r, c]
+    T_out[3, 0] = 0.0
+    T_out[3, 1] = 0.0
+    T_out[3, 2] = 0.0
+    T_out[3, 3] = 1.0
+    J[:, :] = 0.0
+    px, py, pz = T[0, 3], T[1, 3], T[2, 3]
+    for m in range(k):
+        i = path[m]
+        j = int(P[i, 25])
+        w = P[i, 26]
+        zx, zy, zz = axes[m, 0], axes[m, 1], axes[m, 2]
+        if P[i, 24] > 0.5:
+            J[0, j] += w * zx
+            J[1, j] += w * zy
+            J[2, j] += w * zz
+        else:
+            dx, dy, dz = px - orig[m, 0], py - orig[m, 1], pz - orig[m, 2]
+            J[0, j] += w * (zy * dz - zz * dy)
+            J[1, j] += w * (zz * dx - zx * dz)
+            J[2, j] += w * (zx * dy - zy * dx)
+            J[3, j] += w * zx
+            J[4, j] += w * zy
+            J[5, j] += w * zz

@@ -1,0 +1,111 @@
+"""Geometric Jacobian, manipulability and condition number.
+
+J (6, n): rows vx vy vz wx wy wz, the tool point's linear and the tool's angular velocity per unit joint rate, in world
+axes (frame="world") or tool axes (frame="tool"). A revolute coordinate's column is [z × (p_tool − p_joint); z], a
+prismatic one's [z; 0] (Siciliano et al., Robotics: Modelling, Planning and Control, eq. 3.30).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _kernels
+from .chain import Array, Robot
+from .fk import _as_q, _packed
+
+Frame = Literal["world", "tool"]
+
+# Task rows a mask selects: world x y z rx ry rz.
+FULL_MASK = np.ones(6)
+
+
+def jacobian(robot: Robot, q: ArrayLike, frame: Frame = "world") -> Array:
+    """Geometric Jacobian: q (n,) -> (6, n); q (N, n) -> (N, 6, n). Linear rows [m/s per rad/s | m/s per m/s]."""
+    qa = _as_q(robot, q)
+    if qa.ndim == 2:
+        return np.stack([jacobian(robot, row, frame) for row in qa])
+    J, T = jacobian_and_pose(robot, qa)
+    if frame == "tool":
+        Rt = T[:3, :3].T
+        J = np.vstack([Rt @ J[:3], Rt @ J[3:]])
+    elif frame != "world":
+        raise ValueError(f"frame must be 'world' or 'tool', got {frame!r}")
+    return J
+
+
+def jacobian_and_pose(robot: Robot, q: ArrayLike) -> tuple[Array, Array]:
+    """(J (6, n) in world axes, T (4, 4) = fk(q)) from one kernel pass; q (n,)."""
+    P, path, BT = _packed(robot)
+    J = np.empty((6, robot.n))
+    T = np.empty((4, 4))
+    _kernels.jacobian_world(P, path, BT, np.ascontiguousarray(q, dtype=np.float64), T, J)
+    return J, T
+
+
+def task_rows(mask: ArrayLike | None) -> NDArray[np.bool_]:
+    """(6,) bool: the task rows a six-weight mask keeps (all rows when mask is None)."""
+    m = FULL_MASK if mask is None else np.asarray(mask, dtype=np.float64)
+    if m.shape != (6,):
+        raise ValueError(f"a mask has six weights (x y z rx ry rz), got shape {m.shape}")
+    return m != 0
+
+
+def _task_jacobian(robot: Robot, q: ArrayLike, mask: ArrayLike | None, translational: bool) -> Array:
+    J = jacobian(robot, q)
+    rows = task_rows(mask if mask is not None else robot.task_mask)
+    if translational:
+        rows = rows & np.array([True, True, True, False, False, False])
+    return J[rows]
+
+
+def manipulability(
+    robot: Robot, q: ArrayLike, mask: ArrayLike | None = None, translational: bool = False
+) -> float:
+    """Yoshikawa's measure √det(J_t J_tᵀ) over the task rows J_t the robot controls; q (n,).
+
+    mask: six weights (default: robot.task_mask, the file's ik_mask or the derived one). The full 6 × n Jacobian of
+    a robot with fewer than six joints has det(J Jᵀ) = 0 everywhere, so the measure is only useful on the rows the robot
+    can move. translational=True keeps only the x y z rows (units m^k; otherwise mixed m and rad).
+    """
+    Jt = _task_jacobian(robot, q, mask, translational)
+    if Jt.shape[0] == 0:
+        return 0.0
+    return float(np.sqrt(max(np.linalg.det(Jt @ Jt.T), 0.0)))
+
+
+def condition_number(robot: Robot, q: ArrayLike, mask: ArrayLike | None = None, translational: bool = False) -> float:
+    """σ_max / σ_min of the task-row Jacobian (same rows as manipulability); inf at a singularity."""
+    Jt = _task_jacobian(robot, q, mask, translational)
+    if Jt.shape[0] == 0:
+        return float("inf")
+    s = np.linalg.svd(Jt, compute_uv=False)
+    k = min(Jt.shape)
+    if k < Jt.shape[0] or s[k - 1] <= 1e-12 * max(s[0], 1e-300):
+        return float("inf")
+    return float(s[0] / s[k - 1])
+
+
+def derive_mask(robot: Robot, samples: int = 16, seed: int = 0) -> Array:
+    """The task rows (six 0/1 weights) a robot can control, from the rows its Jacobian spans at random q.
+
+    A row is kept when it is not a combination of the others the robot already controls. The test is greedy in the order
+    x y z rx ry rz, so a 4-axis SCARA gets x y z rz and a 3-joint leg x y z.
+    """
+    rng = np.random.default_rng(seed)
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    lo = np.where(np.isfinite(lo), lo, -np.pi)
+    hi = np.where(np.isfinite(hi), hi, np.pi)
+    Js = [jacobian(robot, rng.uniform(lo, hi)) for _ in range(samples)]
+    keep: list[int] = []
+    for r in range(6):
+        trial = [*keep, r]
+        # rank over all samples: a row is controllable when adding it raises the rank at generic configurations
+        ranks = [np.linalg.matrix_rank(J[trial], tol=1e-8) for J in Js]
+        if max(ranks) == len(trial):
+            keep.append(r)
+    mask = np.zeros(6)
+    mask[keep] = 1.0
+    return mask
