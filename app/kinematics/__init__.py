@@ -5,6 +5,8 @@ from .chain import DHRow, DHTable, Joint, Mimic, Robot, Units
 from .dh import convert, robot_from_dh, to_modified, to_standard
 from .fk import fk, fk_frames, fk_positions
 from .jacobian import condition_number, derive_mask, jacobian, manipulability
+from .trajectory import ctraj, jtraj, linear, mtraj, trapezoidal
+from .workspace import WorkspaceCancelled, WorkspaceCloud, WorkspaceStats, workspace, workspace_stats
 
 __all__ = [
     "DHRow",
@@ -13,15 +15,25 @@ __all__ = [
     "Mimic",
     "Robot",
     "Units",
+    "WorkspaceCancelled",
+    "WorkspaceCloud",
+    "WorkspaceStats",
     "condition_number",
     "convert",
+    "ctraj",
     "derive_mask",
     "fk",
     "fk_frames",
     "fk_positions",
     "jacobian",
+    "jtraj",
+    "linear",
     "manipulability",
+    "mtraj",
     "robot_from_dh",
     "to_modified",
     "to_standard",
+    "trapezoidal",
+    "workspace",
+    "workspace_stats",
 ]

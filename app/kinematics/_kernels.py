@@ -72,10 +72,9 @@ def _motion(T, P, i, q):  # pragma: no cover - compiled
             T[r, 1] = c * y - s * x
 
 
-@njit(cache=True)
-def fk_tip(P, path, BT, q, out):  # pragma: no cover - compiled
-    """out (4, 4) <- base · Π A_i(q) along path · tool."""
-    T = np.empty((3, 4))
+@njit(cache=True, inline="always")
+def _fk_into(P, path, BT, q, T):  # pragma: no cover - compiled
+    """T (3, 4) <- base · Π A_i(q) along path · tool (allocation-free, for kernels that evaluate it in a loop)."""
     for r in range(3):
         for c in range(4):
             T[r, c] = BT[0, r, c]
@@ -85,6 +84,13 @@ def fk_tip(P, path, BT, q, out):  # pragma: no cover - compiled
         _motion(T, P, i, q)
         _mul_const(T, P, i, 12)
     _mul_full(T, BT[1])
+
+
+@njit(cache=True)
+def fk_tip(P, path, BT, q, out):  # pragma: no cover - compiled
+    """out (4, 4) <- base · Π A_i(q) along path · tool."""
+    T = np.empty((3, 4))
+    _fk_into(P, path, BT, q, T)
     for r in range(3):
         for c in range(4):
             out[r, c] = T[r, c]
@@ -120,16 +126,13 @@ def fk_all(P, parent, BT, q, out):  # pragma: no cover - compiled
         out[i + 1, 3, 3] = 1.0
 
 
-@njit(cache=True)
-def jacobian_world(P, path, BT, q, T_out, J):  # pragma: no cover - compiled
-    """J (6, n) <- geometric Jacobian at the tool point in world axes (rows vx vy vz wx wy wz); T_out (4, 4) <- fk.
+@njit(cache=True, inline="always")
+def _jacobian_into(P, path, BT, q, T, axes, orig, J):  # pragma: no cover - compiled
+    """T (3, 4) <- fk; J (6, n) <- geometric Jacobian at the tool point in world axes; axes, orig (k, 3) are scratch.
 
-    Column j sums over the path joints driven by coordinate j (mimic joints add mult × their own column).
+    The allocation-free body of jacobian_world, for callers that evaluate it in a loop (the IK kernels).
     """
     k = path.shape[0]
-    axes = np.empty((k, 3))
-    orig = np.empty((k, 3))
-    T = np.empty((3, 4))
     for r in range(3):
         for c in range(4):
             T[r, c] = BT[0, r, c]
@@ -142,13 +145,6 @@ def jacobian_world(P, path, BT, q, T_out, J):  # pragma: no cover - compiled
         _motion(T, P, i, q)
         _mul_const(T, P, i, 12)
     _mul_full(T, BT[1])
-    for r in range(3):
-        for c in range(4):
-            T_out[r, c] = T[r, c]
-    T_out[3, 0] = 0.0
-    T_out[3, 1] = 0.0
-    T_out[3, 2] = 0.0
-    T_out[3, 3] = 1.0
     J[:, :] = 0.0
     px, py, pz = T[0, 3], T[1, 3], T[2, 3]
     for m in range(k):
@@ -168,3 +164,23 @@ def jacobian_world(P, path, BT, q, T_out, J):  # pragma: no cover - compiled
             J[3, j] += w * zx
             J[4, j] += w * zy
             J[5, j] += w * zz
+
+
+@njit(cache=True)
+def jacobian_world(P, path, BT, q, T_out, J):  # pragma: no cover - compiled
+    """J (6, n) <- geometric Jacobian at the tool point in world axes (rows vx vy vz wx wy wz); T_out (4, 4) <- fk.
+
+    Column j sums over the path joints driven by coordinate j (mimic joints add mult × their own column).
+    """
+    k = path.shape[0]
+    axes = np.empty((k, 3))
+    orig = np.empty((k, 3))
+    T = np.empty((3, 4))
+    _jacobian_into(P, path, BT, q, T, axes, orig, J)
+    for r in range(3):
+        for c in range(4):
+            T_out[r, c] = T[r, c]
+    T_out[3, 0] = 0.0
+    T_out[3, 1] = 0.0
+    T_out[3, 2] = 0.0
+    T_out[3, 3] = 1.0

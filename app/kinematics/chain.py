@@ -130,6 +130,7 @@ class Robot:
 
     base, tool: (4, 4) [m]. home: (n,). poses: named (n,) configurations. ik_mask: six 0/1 weights
     (world x y z rx ry rz) or None to derive it. v_max [m/s], w_max [rad/s]: Cartesian speed limits.
+    source: the file it was loaded from; color: rgb 0..1; description: free text from the robot file.
     """
 
     name: str
@@ -146,6 +147,7 @@ class Robot:
     units: Units = field(default_factory=Units)
     source: str | None = None
     color: tuple[float, float, float] | None = None
+    description: str = ""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "base", _frozen(self.base, (4, 4)))
@@ -197,6 +199,19 @@ class Robot:
     def qd_max(self) -> Array:
         """(n,) joint speed limits [rad/s | m/s]."""
         return _frozen([j.qd_max for j in self.active_joints])
+
+    @cached_property
+    def q_scale(self) -> Array:
+        """(n,) SI per file unit for each coordinate: q_si = q_file · q_scale (display and file I/O only)."""
+        return _frozen(np.where(self.is_revolute, self.units.angle_scale, self.units.length_scale))
+
+    def to_file_units(self, q: Array) -> Array:
+        """q (n,) or (N, n) [rad | m] -> the robot file's units (e.g. deg, mm)."""
+        return np.asarray(q, dtype=np.float64) / self.q_scale
+
+    def from_file_units(self, q: object) -> Array:
+        """q (n,) or (N, n) in the robot file's units -> [rad | m]."""
+        return np.asarray(q, dtype=np.float64) * self.q_scale
 
     @property
     def joint_names(self) -> tuple[str, ...]:

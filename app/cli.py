@@ -1,0 +1,40 @@
+"""The `pendant` command: one subcommand a module in app/commands/, each with `add_parser` and `run`."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+# (subcommand, module in app.commands). Modules are imported only when their command runs, so `pendant check` does not
+# pay for viser or yourdfpy.
+COMMANDS: tuple[tuple[str, str], ...] = (
+    ("serve", "serve"),
+    ("check", "check"),
+    ("fk", "fk"),
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="pendant",
+        description="Pendant: a robot teach pendant in the browser. Robots are YAML (DH) or URDF files.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, module in COMMANDS:
+        importlib.import_module(f"app.commands.{module}").add_parser(sub, name)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 0
+    return int(args.run(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

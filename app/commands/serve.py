@@ -1,0 +1,48 @@
+"""`pendant serve [FILE_OR_DIR ...]`: the teach pendant in the browser."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import threading
+import time
+
+
+def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        name,
+        help="serve the teach pendant in the browser",
+        description="Serve robot, scene and URDF files (default: robots/) as a teach pendant in the browser. "
+        "Edits to the files reload in open browsers.",
+    )
+    p.add_argument("paths", nargs="*", metavar="FILE_OR_DIR", help="robot files or directories (default: robots/)")
+    p.add_argument("--host", default="127.0.0.1", help="interface to bind; 0.0.0.0 to reach it from other machines")
+    p.add_argument("--port", type=int, default=8080, help="port (a busy port moves to the next free one; 0 = any)")
+    p.add_argument("--shared", action="store_true", help="one robot state for every browser (classroom demo)")
+    p.add_argument("--lang", default=os.environ.get("PENDANT_LANG", "en"), choices=["en", "zh"],
+                   help="default interface language (env PENDANT_LANG)")
+    p.add_argument("--robot", help="file selected when a browser opens (a key as listed in the picker)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from app.ui.server import PendantServer
+
+    t0 = time.perf_counter()
+    server = PendantServer(args.paths or None, host=args.host, port=args.port, shared=args.shared, lang=args.lang,
+                           default=args.robot)
+    n = len(server.library.keys())
+    print(f"Pendant: {n} robot files, serving at {server.url} (ready in {time.perf_counter() - t0:.2f} s)", flush=True)
+    done = threading.Event()
+
+    def stop(signum: int, frame: object) -> None:
+        done.set()
+
+    signal.signal(signal.SIGINT, stop)
+    signal.signal(signal.SIGTERM, stop)
+    while not done.wait(0.5):
+        pass
+    print("Pendant: stopping", flush=True)
+    server.stop()
+    return 0

@@ -1,0 +1,164 @@
+"""Visual geometry that makes a chain's kinematics readable, built from the chain model alone (trimesh, no viser).
+
+For every joint: a cylinder on a revolute axis, a rail plus a sliding block on a prismatic axis; for every link the
+segments between consecutive joint axes, routed along their common normal (for a DH robot exactly the d and a
+segments); a base plate and a tool flange. Sizes scale with the robot, so a 3 m FANUC and a 0.4 m leg both look right.
+The viewer and the URDF exporter draw the same primitives.
+
+Each Visual is expressed in one of the frames fk_frames returns: index 0 = base, i + 1 = joint i's link frame,
+nj + 1 = the tool frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import trimesh
+
+from app.kinematics import Robot
+
+Role = Literal["base", "joint", "link", "rail", "slider", "tool"]
+
+
+@dataclass(frozen=True, eq=False)
+class Visual:
+    """A mesh [m] fixed in frame `frame` (an index into fk_frames' output), drawn in the colour of its role."""
+
+    frame: int
+    role: Role
+    mesh: trimesh.Trimesh
+
+
+def robot_size(robot: Robot) -> float:
+    """A characteristic length [m]: the sum of every fixed offset in the chain plus prismatic travel."""
+    total = float(np.linalg.norm(robot.tool[:3, 3]))
+    for j in robot.joints:
+        total += float(np.linalg.norm(j.origin[:3, 3]) + np.linalg.norm(j.post[:3, 3]))
+        if not j.is_revolute:
+            lo, hi = np.clip(j.qlim, -10.0, 10.0)
+            total += float(hi - lo)
+    return max(total, 0.05)
+
+
+def link_radius(robot: Robot) -> float:
+    """Radius [m] of the drawn link cylinders."""
+    return 0.025 * robot_size(robot)
+
+
+def _segment(p0: np.ndarray, p1: np.ndarray, radius: float) -> trimesh.Trimesh | None:
+    if np.linalg.norm(p1 - p0) < 1e-9:
+        return None
+    return trimesh.creation.cylinder(radius=radius, segment=np.array([p0, p1]), sections=16)
+
+
+def _along(T: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """A transform at T's origin whose z is `axis` (3,) given in T's frame."""
+    z = T[:3, :3] @ axis
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    out = np.eye(4)
+    out[:3, :3] = np.column_stack([x, np.cross(z, x), z])
+    out[:3, 3] = T[:3, 3]
+    return out
+
+
+def _route(p0: np.ndarray, z0: np.ndarray, p1: np.ndarray, z1: np.ndarray) -> list[np.ndarray]:
+    """Points from p0 (on axis z0) to p1 (on axis z1) along the common normal of the two axes.
+
+    Standard DH: p0 → p0 + d·z0 → p1 (the d then the a segment). Modified DH: p0 → foot on z1 (the a segment) → p1
+    (the d segment). Parallel axes have no unique normal: the route then runs along z0 to p1's height first.
+    """
+    w = p1 - p0
+    c = np.cross(z0, z1)
+    if np.linalg.norm(c) < 1e-9:
+        foot0 = p0 + np.dot(w, z0) * z0
+        pts = [p0, foot0, p1]
+    else:
+        # closest points p0 + s z0 and p1 + u z1 of two skew lines
+        b = float(np.dot(z0, z1))
+        d0, d1 = float(np.dot(w, z0)), float(np.dot(w, z1))
+        den = 1.0 - b * b
+        s = (d0 - b * d1) / den
+        u = (b * d0 - d1) / den
+        pts = [p0, p0 + s * z0, p1 + u * z1, p1]
+    out = [pts[0]]
+    for p in pts[1:]:
+        if np.linalg.norm(p - out[-1]) > 1e-9:
+            out.append(p)
+    return out
+
+
+def robot_visuals(robot: Robot) -> list[Visual]:
+    """The primitives that draw `robot`, each in the frame it moves with."""
+    r = link_radius(robot)
+    nj = len(robot.joints)
+    out: list[Visual] = []
+
+    def add(frame: int, role: Role, mesh: trimesh.Trimesh | None) -> None:
+        if mesh is not None:
+            out.append(Visual(frame, role, mesh))
+
+    plate = trimesh.creation.cylinder(radius=4 * r, height=r)
+    plate.apply_translation([0, 0, -r / 2])
+    add(0, "base", plate)
+
+    # Joint axes expressed in the frame of the link they are fixed to.
+    def motion_in_child(i: int) -> np.ndarray:
+        """Joint i's motion frame (at q) expressed in its own link frame i: post_i⁻¹."""
+        return np.linalg.inv(robot.joints[i].post)
+
+    children: dict[int, list[int]] = {}
+    for i, j in enumerate(robot.joints):
+        children.setdefault(j.parent, []).append(i)
+
+    for i, j in enumerate(robot.joints):
+        M = motion_in_child(i)
+        axis_T = _along(M, j.axis)
+        if j.is_revolute:
+            cyl = trimesh.creation.cylinder(radius=1.6 * r, height=4 * r, sections=24)
+            cyl.apply_transform(axis_T)
+            add(i + 1, "joint", cyl)
+        else:
+            lo, hi = (float(np.clip(x + j.offset, -10, 10)) for x in j.qlim)
+            rail = trimesh.creation.box(extents=[1.2 * r, 1.2 * r, max(hi - lo, 2 * r)])
+            rail.apply_translation([0, 0, (lo + hi) / 2])
+            rail.apply_transform(_along(j.origin, j.axis))
+            add(j.parent + 1, "rail", rail)
+            block = trimesh.creation.box(extents=[2.4 * r, 2.4 * r, 2.4 * r])
+            block.apply_transform(axis_T)
+            add(i + 1, "slider", block)
+        # the link: from this joint's axis to each child's axis (or to the tool point at the tip)
+        p0, z0 = M[:3, 3], M[:3, :3] @ j.axis
+        targets = [(robot.joints[c].origin[:3, 3], robot.joints[c].origin[:3, :3] @ robot.joints[c].axis)
+                   for c in children.get(i, [])]
+        if i == robot.tip:
+            targets.append((robot.tool[:3, 3], robot.tool[:3, 2]))
+        for p1, z1 in targets:
+            pts = _route(p0, z0, p1, z1)
+            for a, b in zip(pts[:-1], pts[1:]):
+                add(i + 1, "link", _segment(a, b, r))
+            for p in pts[1:-1]:
+                add(i + 1, "link", trimesh.creation.icosphere(subdivisions=1, radius=r).apply_translation(p))
+
+    # from the base to the first joints' axes
+    for c in children.get(-1, []):
+        jc = robot.joints[c]
+        pts = _route(np.zeros(3), np.array([0.0, 0.0, 1.0]), jc.origin[:3, 3], jc.origin[:3, :3] @ jc.axis)
+        for a, b in zip(pts[:-1], pts[1:]):
+            add(0, "link", _segment(a, b, r))
+
+    flange = trimesh.creation.cylinder(radius=1.8 * r, height=0.6 * r, sections=24)
+    flange.apply_translation([0, 0, -0.3 * r])
+    add(nj + 1, "tool", flange)
+    return out
+
+
+def merged_by_frame(visuals: list[Visual]) -> dict[tuple[int, Role], trimesh.Trimesh]:
+    """One mesh per (frame, role): fewer scene nodes to send and update."""
+    groups: dict[tuple[int, Role], list[trimesh.Trimesh]] = {}
+    for v in visuals:
+        groups.setdefault((v.frame, v.role), []).append(v.mesh)
+    return {k: trimesh.util.concatenate(ms) for k, ms in groups.items()}

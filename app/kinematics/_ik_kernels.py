@@ -1,0 +1,410 @@
+"""Compiled inverse-kinematics kernels (numba): damped least squares with joint limits, restarts and verification.
+
+Everything a solve needs runs inside one compiled call, so an iteration costs well under a microsecond instead of the
+~100 µs numpy's per-call machinery would take (DESIGN.md section 5). ik.py wraps the results.
+
+Per coordinate limits `L` (n, 4):
+    L[j, 0], L[j, 1]   lo, hi [rad | m] (inclusive; ±inf for a continuous joint)
+    L[j, 2]            mode: 0 clamp into [lo, hi], 1 wrap by 2π into [lo, hi] (a revolute joint whose range covers a
+                       full turn), 2 free (continuous, no limits)
+    L[j, 3]            1.0 for a revolute coordinate (the only ones a 2π representative is chosen for)
+Solve parameters `S` (NS + 6 + 2n,): S[0:NS] = tol, max_iter, restarts, seed, then the six mask weights, then the start
+q (n,) of the first attempt and the reference q (n,) that revolute results are moved nearest to (modulo 2π).
+Output `out` (n + NI,): the solution q (n,) then INFO: position error [m], rotation error [rad], iterations (all
+attempts), restarts used, success (1.0 / 0.0).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ._kernels import _fk_into, _jacobian_into
+
+NS = 4  # scalar parameters at the front of S
+NI = 5  # info entries after q in out
+
+# Dimensionless LM damping μ: the damping added to JᵀWJ is μ · mean(diag JᵀWJ).
+_MU0 = 1e-2  # first step of an attempt: close to Gauss–Newton, but safe at a singular start
+_MU_MIN = 1e-10  # floor: quadratic-like finish near the solution, still positive definite for redundant arms
+_MU_MAX = 1e8  # above this the attempt is stuck (every step made the error worse)
+_MU_DOWN = 0.2  # after an accepted step
+_MU_UP = 5.0  # after a rejected step
+_STALL_WINDOW = 8  # iterations; an attempt that does not halve its cost within a window is abandoned
+_TWO_PI = 2.0 * math.pi
+_H_PROBE = 0.1  # finite-difference step of the geodesic acceleration, in units of the LM step
+_ALPHA = 0.75  # largest accepted |acceleration| / |step| ratio (times 2), Transtrum & Sethna's suggestion
+
+
+@njit(cache=True, inline="always")
+def _rand(state):  # pragma: no cover - compiled
+    """A uniform float in [0, 1) from a splitmix64 generator (Steele, Lea & Flood, OOPSLA 2014); state: uint64 (1,)."""
+    z = state[0] + np.uint64(0x9E3779B97F4A7C15)
+    state[0] = z
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    z = z ^ (z >> np.uint64(31))
+    return float(z >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+@njit(cache=True, inline="always")
+def _log_err(Tt, T, e):  # pragma: no cover - compiled
+    """e (6,) <- [p_t − p; log(R_t · Rᵀ)], the world-frame pose error of T (3, 4) towards Tt (4, 4)."""
+    for r in range(3):
+        e[r] = Tt[r, 3] - T[r, 3]
+    # E = R_t · Rᵀ
+    E00 = Tt[0, 0] * T[0, 0] + Tt[0, 1] * T[0, 1] + Tt[0, 2] * T[0, 2]
+    E01 = Tt[0, 0] * T[1, 0] + Tt[0, 1] * T[1, 1] + Tt[0, 2] * T[1, 2]
+    E02 = Tt[0, 0] * T[2, 0] + Tt[0, 1] * T[2, 1] + Tt[0, 2] * T[2, 2]
+    E10 = Tt[1, 0] * T[0, 0] + Tt[1, 1] * T[0, 1] + Tt[1, 2] * T[0, 2]
+    E11 = Tt[1, 0] * T[1, 0] + Tt[1, 1] * T[1, 1] + Tt[1, 2] * T[1, 2]
+    E12 = Tt[1, 0] * T[2, 0] + Tt[1, 1] * T[2, 1] + Tt[1, 2] * T[2, 2]
+    E20 = Tt[2, 0] * T[0, 0] + Tt[2, 1] * T[0, 1] + Tt[2, 2] * T[0, 2]
+    E21 = Tt[2, 0] * T[1, 0] + Tt[2, 1] * T[1, 1] + Tt[2, 2] * T[1, 2]
+    E22 = Tt[2, 0] * T[2, 0] + Tt[2, 1] * T[2, 1] + Tt[2, 2] * T[2, 2]
+    vx = 0.5 * (E21 - E12)
+    vy = 0.5 * (E02 - E20)
+    vz = 0.5 * (E10 - E01)
+    s = math.sqrt(vx * vx + vy * vy + vz * vz)  # sin θ
+    c = 0.5 * (E00 + E11 + E22 - 1.0)  # cos θ
+    theta = math.atan2(s, c)
+    if c > -0.5:
+        # θ < 120°: the skew part is accurate; θ / sin θ -> 1 as θ -> 0
+        k = theta / s if s > 1e-300 else 1.0
+        e[3] = k * vx
+        e[4] = k * vy
+        e[5] = k * vz
+        return
+    # Near π the skew part vanishes: take the axis from the symmetric part (R + Rᵀ)/2 − cos θ·I = (1 − cos θ)·u·uᵀ,
+    # using its largest diagonal entry, and the axis sign from the skew part.
+    omc = 1.0 - c
+    if E00 >= E11 and E00 >= E22:
+        ux = math.sqrt(max((E00 - c) / omc, 0.0))
+        uy = 0.5 * (E01 + E10) / (omc * ux)
+        uz = 0.5 * (E02 + E20) / (omc * ux)
+    elif E11 >= E22:
+        uy = math.sqrt(max((E11 - c) / omc, 0.0))
+        ux = 0.5 * (E01 + E10) / (omc * uy)
+        uz = 0.5 * (E12 + E21) / (omc * uy)
+    else:
+        uz = math.sqrt(max((E22 - c) / omc, 0.0))
+        ux = 0.5 * (E02 + E20) / (omc * uz)
+        uy = 0.5 * (E12 + E21) / (omc * uz)
+    if ux * vx + uy * vy + uz * vz < 0.0:
+        ux, uy, uz = -ux, -uy, -uz
+    e[3] = theta * ux
+    e[4] = theta * uy
+    e[5] = theta * uz
+
+
+@njit(cache=True, inline="always")
+def _norms(e, w):  # pragma: no cover - compiled
+    """(position error [m], rotation error [rad], cost Σ w·e²) over the rows the mask keeps (w != 0)."""
+    pe = 0.0
+    re = 0.0
+    cost = 0.0
+    for r in range(6):
+        if w[r] != 0.0:
+            cost += w[r] * e[r] * e[r]
+            if r < 3:
+                pe += e[r] * e[r]
+            else:
+                re += e[r] * e[r]
+    return math.sqrt(pe), math.sqrt(re), cost
+
+
+@njit(cache=True, inline="always")
+def _project(q, L):  # pragma: no cover - compiled
+    """q (n,) <- q moved into its limits: clamped, wrapped by 2π (mode 1) or left alone (mode 2)."""
+    for j in range(q.shape[0]):
+        mode = L[j, 2]
+        lo = L[j, 0]
+        hi = L[j, 1]
+        if mode == 2.0:
+            continue
+        if mode == 1.0:
+            # the range covers a full turn, so some representative q + 2πk lies inside it
+            if q[j] > hi:
+                q[j] -= _TWO_PI * math.ceil((q[j] - hi) / _TWO_PI)
+            elif q[j] < lo:
+                q[j] += _TWO_PI * math.ceil((lo - q[j]) / _TWO_PI)
+        if q[j] > hi:
+            q[j] = hi
+        elif q[j] < lo:
+            q[j] = lo
+
+
+@njit(cache=True, inline="always")
+def _factor(A, lam, fixed, M):  # pragma: no cover - compiled
+    """M (n, n) <- the Cholesky factor C (lower triangle) of A + lam·I with the `fixed` coordinates' rows and columns
+    replaced by the identity, so that a solve holds them (Δq_j = 0)."""
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            M[i, j] = 0.0 if (fixed[i] or fixed[j]) else A[i, j]
+        M[i, i] = 1.0 if fixed[i] else A[i, i] + lam
+    for j in range(n):
+        s = M[j, j]
+        for k in range(j):
+            s -= M[j, k] * M[j, k]
+        d = math.sqrt(s) if s > 0.0 else 1e-300
+        M[j, j] = d
+        for i in range(j + 1, n):
+            s = M[i, j]
+            for k in range(j):
+                s -= M[i, k] * M[j, k]
+            M[i, j] = s / d
+
+
+@njit(cache=True, inline="always")
+def _backsolve(M, g, fixed, x):  # pragma: no cover - compiled
+    """x (n,) <- (C·Cᵀ)⁻¹ g for the factor from _factor (fixed coordinates get 0)."""
+    n = g.shape[0]
+    for i in range(n):
+        s = 0.0 if fixed[i] else g[i]
+        for k in range(i):
+            s -= M[i, k] * x[k]
+        x[i] = s / M[i, i]
+    for i in range(n - 1, -1, -1):
+        s = x[i]
+        for k in range(i + 1, n):
+            s -= M[k, i] * x[k]
+        x[i] = s / M[i, i]
+
+
+@njit(cache=True, inline="always")
+def _normal_eq(J, e, w, A, g):  # pragma: no cover - compiled
+    """A (n, n) <- Jᵀ W J, g (n,) <- Jᵀ W e over the kept rows; returns mean(diag A)."""
+    n = g.shape[0]
+    tr = 0.0
+    for i in range(n):
+        s = 0.0
+        for r in range(6):
+            if w[r] != 0.0:
+                s += w[r] * J[r, i] * e[r]
+        g[i] = s
+        for j in range(i, n):
+            s = 0.0
+            for r in range(6):
+                if w[r] != 0.0:
+                    s += w[r] * J[r, i] * J[r, j]
+            A[i, j] = s
+            A[j, i] = s
+        tr += A[i, i]
+    return tr / n
+
+
+@njit(cache=True)
+def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Bq, fixed, res):  # pragma: no cover - compiled
+    """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached.
+
+    Bq (5, n) and fixed (n,) are scratch. res (3,) <- position error, rotation error, cost at q.
+    Returns (iterations, converged).
+    """
+    n = q.shape[0]
+    k = path.shape[0]
+    T = np.empty((3, 4))  # small fixed-size arrays; numba keeps them cheap
+    Tp = np.empty((3, 4))
+    J = np.empty((6, n))
+    Jn = np.empty((6, n))
+    axes = np.empty((k, 3))
+    orig = np.empty((k, 3))
+    e = np.empty(6)
+    en = np.empty(6)
+    ev = np.empty(6)
+    A = np.empty((n, n))
+    M = np.empty((n, n))
+    g = Bq[0]
+    dq = Bq[1]
+    qn = Bq[2]
+    acc = Bq[3]
+    gv = Bq[4]
+    _jacobian_into(P, path, BT, q, T, axes, orig, J)
+    _log_err(Tt, T, e)
+    pe, re, cost = _norms(e, w)
+    res[0], res[1], res[2] = pe, re, cost
+    if pe <= tol and re <= tol:
+        return 0, True
+    mu = _MU0
+    it = 0
+    window_cost = cost
+    window_it = 0
+    while it < max_iter:
+        it += 1
+        scale = _normal_eq(J, e, w, A, g)
+        if not scale > 0.0:
+            scale = 1.0
+        lam = mu * scale
+        # Active set: a coordinate at a limit whose step points outwards is held, and the step solved again, so
+        # limits act during the iteration instead of truncating a step computed without them.
+        for j in range(n):
+            fixed[j] = False
+        for _ in range(n + 1):
+            _factor(A, lam, fixed, M)
+            _backsolve(M, g, fixed, dq)
+            changed = False
+            for j in range(n):
+                if not fixed[j] and L[j, 2] == 0.0:
+                    if (q[j] <= L[j, 0] and dq[j] < 0.0) or (q[j] >= L[j, 1] and dq[j] > 0.0):
+                        fixed[j] = True
+                        changed = True
+            if not changed:
+                break
+        # Geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885, 2012): the error's second directional
+        # derivative along dq, by a finite difference, bends the step along the curved valley that a near-singular
+        # solution sits in; plain LM crawls there. The step is dq + acc/2, or dq when the correction is large.
+        for j in range(n):
+            qn[j] = q[j] + _H_PROBE * dq[j]
+        _fk_into(P, path, BT, qn, Tp)
+        _log_err(Tt, Tp, ev)
+        for r in range(6):
+            jv = 0.0
+            for j in range(n):
+                jv += J[r, j] * dq[j]
+            ev[r] = (2.0 / _H_PROBE) * ((ev[r] - e[r]) / _H_PROBE + jv)
+        for j in range(n):
+            s = 0.0
+            for r in range(6):
+                if w[r] != 0.0:
+                    s += w[r] * J[r, j] * ev[r]
+            gv[j] = s
+        _backsolve(M, gv, fixed, acc)
+        na = 0.0
+        nv = 0.0
+        for j in range(n):
+            na += acc[j] * acc[j]
+            nv += dq[j] * dq[j]
+        # far from the solution the correction is often large; then the plain LM step is taken
+        half = 0.5 if 4.0 * na <= _ALPHA * _ALPHA * nv else 0.0  # 2|a| <= α|v|
+        for j in range(n):
+            qn[j] = q[j] + dq[j] + half * acc[j]
+        _project(qn, L)
+        _jacobian_into(P, path, BT, qn, T, axes, orig, Jn)
+        _log_err(Tt, T, en)
+        pe_n, re_n, cost_n = _norms(en, w)
+        if cost_n < cost:
+            for j in range(n):
+                q[j] = qn[j]
+            J, Jn = Jn, J
+            e, en = en, e
+            pe, re, cost = pe_n, re_n, cost_n
+            res[0], res[1], res[2] = pe, re, cost
+            if pe <= tol and re <= tol:
+                return it, True
+            mu = max(mu * _MU_DOWN, _MU_MIN)
+        else:
+            mu *= _MU_UP
+            if mu > _MU_MAX:
+                return it, False  # a local minimum (or a tol below what float64 can reach)
+        if it - window_it >= _STALL_WINDOW:
+            if cost > 0.5 * window_cost:
+                return it, False  # crawling: a restart is cheaper
+            window_cost = cost
+            window_it = it
+    return it, False
+
+
+@njit(cache=True, inline="always")
+def _nearest_turn(q, ref, L):  # pragma: no cover - compiled
+    """q (n,) <- each revolute coordinate moved by a multiple of 2π to the representative nearest ref that is still
+    inside its limits (continuous joints: nearest ref)."""
+    for j in range(q.shape[0]):
+        if L[j, 3] == 0.0:
+            continue  # prismatic: never wrapped
+        m0 = math.floor((ref[j] - q[j]) / _TWO_PI + 0.5)
+        best = q[j]
+        best_d = abs(q[j] - ref[j])
+        for dm in range(-1, 2):
+            c = q[j] + _TWO_PI * (m0 + dm)
+            if L[j, 2] != 2.0 and (c < L[j, 0] or c > L[j, 1]):
+                continue
+            d = abs(c - ref[j])
+            if d < best_d:
+                best = c
+                best_d = d
+        q[j] = best
+
+
+@njit(cache=True)
+def _solve_core(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
+    """Solve one target Tt (4, 4) with the parameters S (see the module docstring) into out (n + NI,)."""
+    n = L.shape[0]
+    tol = S[0]
+    max_iter = int(S[1])
+    restarts = int(S[2])
+    w = S[NS : NS + 6]
+    ref = S[NS + 6 + n : NS + 6 + 2 * n]
+    state = np.empty(1, dtype=np.uint64)
+    state[0] = np.uint64(int(S[3]))
+    q = np.empty(n)
+    best = np.empty(n)
+    Bq = np.empty((5, n))
+    fixed = np.zeros(n, dtype=np.bool_)
+    res = np.empty(3)
+    for j in range(n):
+        q[j] = S[NS + 6 + j]
+    _project(q, L)
+    best_cost = np.inf
+    total = 0
+    used = 0
+    ok = False
+    for attempt in range(restarts + 1):
+        if attempt > 0:
+            used = attempt
+            for j in range(n):
+                lo = L[j, 0]
+                hi = L[j, 1]
+                if not (math.isfinite(lo) and math.isfinite(hi)):
+                    lo, hi = -math.pi, math.pi
+                q[j] = lo + (hi - lo) * _rand(state)
+        iters, ok = _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Bq, fixed, res)
+        total += iters
+        if ok or res[2] < best_cost:
+            best_cost = res[2]
+            for j in range(n):
+                best[j] = q[j]
+        if ok:
+            break
+    _nearest_turn(best, ref, L)
+    # Verify at the returned q: the residual recomputed from scratch and the limits checked inclusively.
+    k = path.shape[0]
+    T = np.empty((3, 4))
+    J = np.empty((6, n))
+    axes = np.empty((k, 3))
+    orig = np.empty((k, 3))
+    e = np.empty(6)
+    _jacobian_into(P, path, BT, best, T, axes, orig, J)
+    _log_err(Tt, T, e)
+    pe, re, _ = _norms(e, w)
+    inside = True
+    for j in range(n):
+        if L[j, 2] != 2.0 and not (L[j, 0] <= best[j] <= L[j, 1]):
+            inside = False
+    for j in range(n):
+        out[j] = best[j]
+    out[n] = pe
+    out[n + 1] = re
+    out[n + 2] = total
+    out[n + 3] = used
+    out[n + 4] = 1.0 if (pe <= tol and re <= tol and inside) else 0.0
+
+
+@njit(cache=True)
+def solve(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
+    """One target: Tt (4, 4), S (NS + 6 + 2n,), out (n + NI,)."""
+    _solve_core(P, path, BT, L, Tt, S, out)
+
+
+@njit(cache=True, parallel=True)
+def solve_batch(P, path, BT, L, Tts, S, starts, out):  # pragma: no cover - compiled
+    """Targets Tts (N, 4, 4), each solved exactly as `solve` would with S whose start and reference q are row i of
+    starts (N, 2n); out (N, n + NI). Targets run in parallel (prange)."""
+    N = Tts.shape[0]
+    n = L.shape[0]
+    for i in prange(N):
+        Si = S.copy()
+        for j in range(2 * n):
+            Si[NS + 6 + j] = starts[i, j]
+        _solve_core(P, path, BT, L, Tts[i], Si, out[i])

@@ -1,0 +1,357 @@
+"""Inverse kinematics: damped least squares (Levenberg–Marquardt) on the world-frame pose error, honest about failure.
+
+The error of a configuration q towards a target T_t is the 6-vector e = [p_t − p(q); log(R_t · R(q)ᵀ)] (metres, then
+an axis-angle vector in radians, both in world axes), weighted by the six mask weights (world x y z rx ry rz). Each
+iteration solves (JᵀWJ + λI) Δq = JᵀWe with the world Jacobian J and adapts λ: smaller after a step that lowered the
+cost, larger after one that did not (Levenberg 1944, Marquardt 1963; Nocedal & Wright, Numerical Optimization, 2nd ed.,
+sec. 10.3), so the finish is close to Gauss–Newton and quadratic. Joint limits act during the iteration: a coordinate
+at a limit whose step points outwards is held and the step solved again, every step is projected into the limits
+(revolute joints whose range covers a full turn wrap by 2π, prismatic joints never wrap, continuous joints are free).
+A start that stalls is followed by random restarts inside the limits from a seeded generator.
+
+Success is claimed only after verification: fk is recomputed at the returned q, and the position error (norm of the
+masked x y z components) and the rotation error (norm of the masked rx ry rz components) are both <= tol, with every
+joint inside its inclusive limits. Revolute results are moved by multiples of 2π to the representative nearest q0
+(when the limits allow) so that warm-started paths stay continuous.
+
+The whole solve (iterations, restarts, verification) runs in one compiled call (_ik_kernels.py); a batch runs its
+targets in parallel, each exactly as the single solver would.
+
+A note on masked rotations: the rz row of the error is the z component of log(R_t · Rᵀ). For the arms that need a
+partial mask (SCARA, the Cartesian 4-axis) the tool's z axis stays parallel to world z, so on reachable targets
+that component is exactly the yaw difference; on a target whose z axis the arm cannot reach it is a best effort.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _ik_kernels
+from .chain import Array, Robot
+from .fk import _packed
+from .jacobian import jacobian_and_pose, task_rows
+from .transforms import rotation_log
+
+DEFAULT_MAX_ITER = 100  # iterations per attempt
+DEFAULT_RESTARTS = 50  # random restarts after the first attempt
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """One IK solve.
+
+    q: (n,) the solution, or the best configuration found when success is False [rad | m].
+    success: the verified residual is within tol and every joint within its limits.
+    position_error [m], rotation_error [rad]: the verified residual at q over the masked rows.
+    iterations: LM iterations over all attempts (0 when q0 already met the target). restarts_used: random restarts.
+    reason: a short sentence when success is False, '' otherwise.
+    """
+
+    q: Array
+    success: bool
+    position_error: float
+    rotation_error: float
+    iterations: int
+    restarts_used: int
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class BatchIKResult:
+    """N IK solves (ik on a (N, 4, 4) target): per-target arrays, row i equal to ik on target i alone.
+
+    q (N, n) [rad | m], success (N,) bool, position_error (N,) [m], rotation_error (N,) [rad], iterations (N,) int,
+    restarts_used (N,) int, reasons: N strings ('' where solved). result[i] gives target i as an IKResult.
+    """
+
+    q: Array
+    success: NDArray[np.bool_]
+    position_error: Array
+    rotation_error: Array
+    iterations: NDArray[np.int64]
+    restarts_used: NDArray[np.int64]
+    reasons: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return int(self.q.shape[0])
+
+    def __getitem__(self, i: int) -> IKResult:
+        return IKResult(
+            q=self.q[i].copy(),
+            success=bool(self.success[i]),
+            position_error=float(self.position_error[i]),
+            rotation_error=float(self.rotation_error[i]),
+            iterations=int(self.iterations[i]),
+            restarts_used=int(self.restarts_used[i]),
+            reason=self.reasons[i],
+        )
+
+    @property
+    def success_rate(self) -> float:
+        """Fraction of targets solved."""
+        return float(np.mean(self.success)) if len(self) else 1.0
+
+
+# --- per-robot constants ----------------------------------------------------------------------------------------
+@lru_cache(maxsize=256)
+def _limits(robot: Robot) -> tuple[Array, Array]:
+    """(L (n, 4) for the kernels, the cold start q (n,)): see _ik_kernels for L's layout."""
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    rev = np.asarray(robot.is_revolute)
+    cont = np.array([j.continuous for j in robot.active_joints], dtype=bool) | ~(np.isfinite(lo) & np.isfinite(hi))
+    mode = np.where(cont, 2.0, np.where(rev & (hi - lo >= 2 * math.pi), 1.0, 0.0))
+    L = np.ascontiguousarray(np.column_stack([lo, hi, mode, rev.astype(np.float64)]))
+    # Cold start: home, moved into the limits (a home outside them would only waste the first attempt).
+    home = np.asarray(robot.home, dtype=np.float64)
+    start = np.where(cont, home, np.clip(home, np.where(np.isfinite(lo), lo, home), np.where(np.isfinite(hi), hi, home)))
+    return L, start
+
+
+def _weights(robot: Robot, mask: ArrayLike | None) -> Array:
+    w = np.asarray(robot.task_mask if mask is None else mask, dtype=np.float64)
+    if w.shape != (6,) or not np.all(np.isfinite(w)) or np.any(w < 0) or not np.any(w > 0):
+        raise ValueError(f"{robot.name}: mask must be six non-negative weights (x y z rx ry rz), not all 0; got {w}")
+    return w
+
+
+def _params(robot: Robot, w: Array, tol: float, max_iter: int, restarts: int, seed: int) -> Array:
+    if not tol > 0:
+        raise ValueError(f"tol must be > 0, got {tol}")
+    if max_iter < 0 or restarts < 0:
+        raise ValueError(f"max_iter and restarts must be >= 0, got {max_iter}, {restarts}")
+    n = robot.n
+    S = np.empty(_ik_kernels.NS + 6 + 2 * n)
+    # the seed enters splitmix64 as its 64-bit state; keep it a non-negative integer below 2^53 (exact in float64)
+    S[0:4] = (tol, max_iter, restarts, int(seed) % (1 << 53))
+    S[4:10] = w
+    return S
+
+
+def _as_target(T_target: ArrayLike) -> Array:
+    T = np.ascontiguousarray(T_target, dtype=np.float64)
+    if T.shape[-2:] != (4, 4) or T.ndim not in (2, 3):
+        raise ValueError(f"T_target must have shape (4, 4) or (N, 4, 4), got {T.shape}")
+    if not np.all(np.isfinite(T)):
+        raise ValueError("T_target has non-finite entries")
+    return T
+
+
+# --- the solver ----------------------------------------------------------------------------------------------------
+def ik(
+    robot: Robot,
+    T_target: ArrayLike,
+    q0: ArrayLike | None = None,
+    mask: ArrayLike | None = None,
+    tol: float = 1e-9,
+    max_iter: int = DEFAULT_MAX_ITER,
+    restarts: int = DEFAULT_RESTARTS,
+    seed: int = 0,
+) -> IKResult | BatchIKResult:
+    """Joint values reaching the tool pose T_target.
+
+    T_target: (4, 4) world pose of the tool [m] -> IKResult; (N, 4, 4) -> BatchIKResult (see ik_batch).
+    q0: (n,) start and reference [rad | m]: a warm start, and revolute results are returned nearest to it modulo 2π.
+        None is a cold start (from home, then random restarts), results nearest home.
+    mask: six weights (world x y z rx ry rz); default robot.task_mask (the file's ik_mask or the derived rows).
+    tol: bound on both the position error [m] and the rotation error [rad] of the verified result.
+    max_iter: LM iterations per attempt; restarts: random restarts inside the limits after a failed first attempt;
+    seed: the restarts' generator seed (the same inputs give the same result).
+    """
+    T = _as_target(T_target)
+    if T.ndim == 3:
+        return ik_batch(robot, T, q0, mask, tol, max_iter, restarts, seed)
+    n = robot.n
+    S = _params(robot, _weights(robot, mask), tol, max_iter, restarts, seed)
+    L, cold = _limits(robot)
+    if q0 is None:
+        S[10 : 10 + n] = cold
+        S[10 + n :] = cold
+    else:
+        qa = np.asarray(q0, dtype=np.float64)
+        if qa.shape != (n,) or not np.all(np.isfinite(qa)):
+            raise ValueError(f"{robot.name}: q0 must be {n} finite joint values, got {qa!r}")
+        S[10 : 10 + n] = qa
+        S[10 + n :] = qa
+    P, path, BT = _packed(robot)
+    out = np.empty(n + _ik_kernels.NI)
+    _ik_kernels.solve(P, path, BT, L, T, S, out)
+    return _result(robot, T, out, S[4:10], tol)
+
+
+def ik_batch(
+    robot: Robot,
+    T_target: ArrayLike,
+    q0: ArrayLike | None = None,
+    mask: ArrayLike | None = None,
+    tol: float = 1e-9,
+    max_iter: int = DEFAULT_MAX_ITER,
+    restarts: int = DEFAULT_RESTARTS,
+    seed: int = 0,
+) -> BatchIKResult:
+    """ik over N targets in parallel: T_target (N, 4, 4) [m]; q0 None, (n,) shared or (N, n) per target [rad | m].
+
+    Row i of the result equals ik(robot, T_target[i], q0[i], ...) exactly (same algorithm, same seed per target).
+    """
+    T = _as_target(T_target)
+    if T.ndim == 2:
+        T = T[None]
+    N, n = T.shape[0], robot.n
+    w = _weights(robot, mask)
+    S = _params(robot, w, tol, max_iter, restarts, seed)
+    L, cold = _limits(robot)
+    if q0 is None:
+        Q = np.broadcast_to(cold, (N, n))
+    else:
+        Q = np.asarray(q0, dtype=np.float64)
+        if Q.shape not in ((n,), (N, n)) or not np.all(np.isfinite(Q)):
+            raise ValueError(f"{robot.name}: q0 must have shape ({n},) or ({N}, {n}), finite, got {Q.shape}")
+        Q = np.broadcast_to(Q, (N, n))
+    starts = np.ascontiguousarray(np.concatenate([Q, Q], axis=1))
+    P, path, BT = _packed(robot)
+    out = np.empty((N, n + _ik_kernels.NI))
+    _ik_kernels.solve_batch(P, path, BT, L, T, S, starts, out)
+    success = out[:, n + 4] > 0.5
+    q = np.ascontiguousarray(out[:, :n])
+    reasons = [""] * N
+    for i in np.flatnonzero(~success):
+        reasons[i] = _reason(robot, q[i], T[i], w, tol, out[i, n], out[i, n + 1], int(out[i, n + 2]))
+    return BatchIKResult(
+        q=q,
+        success=success,
+        position_error=out[:, n].copy(),
+        rotation_error=out[:, n + 1].copy(),
+        iterations=out[:, n + 2].astype(np.int64),
+        restarts_used=out[:, n + 3].astype(np.int64),
+        reasons=tuple(reasons),
+    )
+
+
+def _result(robot: Robot, T: Array, out: Array, w: Array, tol: float) -> IKResult:
+    n = robot.n
+    ok = bool(out[n + 4] > 0.5)
+    q = out[:n].copy()
+    pe, re, iters = float(out[n]), float(out[n + 1]), int(out[n + 2])
+    return IKResult(
+        q=q,
+        success=ok,
+        position_error=pe,
+        rotation_error=re,
+        iterations=iters,
+        restarts_used=int(out[n + 3]),
+        reason="" if ok else _reason(robot, q, T, w, tol, pe, re, iters),
+    )
+
+
+def _reason(robot: Robot, q: Array, T: Array, w: Array, tol: float, pe: float, re: float, iters: int) -> str:
+    """Why a solve failed, in one sentence: the distance left and the joints held at a limit."""
+    if not robot.within_limits(q):
+        return "no configuration inside the joint limits was found"
+    far = []
+    if pe > tol:
+        far.append(f"{pe:.3g} m")
+    if re > tol:
+        far.append(f"{re:.3g} rad ({math.degrees(re):.3g}°)")
+    if max(pe, re) < 1e-6:
+        msg = f"did not converge to tol={tol:g} in {iters} iterations: residual {' and '.join(far)}"
+    else:
+        what = "out of reach" if pe > tol else "orientation out of reach"
+        msg = f"{what}: {' and '.join(far)} from the nearest pose found"
+    held = _joints_held(robot, q, T, w)
+    if held:
+        names = ", ".join(held)
+        msg += f" (joint {names} at its limit)" if len(held) == 1 else f" (joints {names} at their limits)"
+    return msg
+
+
+def _joints_held(robot: Robot, q: Array, T: Array, w: Array) -> list[str]:
+    """Names of the joints sitting at a limit that the error would pull beyond it."""
+    J, T_q = jacobian_and_pose(robot, q)
+    e = np.concatenate([T[:3, 3] - T_q[:3, 3], rotation_log(T[:3, :3] @ T_q[:3, :3].T)])
+    g = J.T @ (w * e)
+    L, _ = _limits(robot)
+    names = robot.joint_names
+    held = []
+    for j in range(robot.n):
+        if L[j, 2] != 0.0:
+            continue
+        at_lo = q[j] <= L[j, 0] and g[j] < 0
+        at_hi = q[j] >= L[j, 1] and g[j] > 0
+        if at_lo or at_hi:
+            held.append(names[j] or f"q{j + 1}")
+    return held
+
+
+# --- alternative solutions -----------------------------------------------------------------------------------------
+def ik_solutions(
+    robot: Robot,
+    T_target: ArrayLike,
+    q_current: ArrayLike | None = None,
+    mask: ArrayLike | None = None,
+    tol: float = 1e-9,
+    max_solutions: int = 8,
+    starts: int = 64,
+    max_iter: int = DEFAULT_MAX_ITER,
+    seed: int = 0,
+) -> list[IKResult]:
+    """The distinct solutions (elbow up/down, wrist flip, ...) found from `starts` seeded starts, nearest first.
+
+    T_target: (4, 4) [m]. q_current: (n,) [rad | m], the first start and the reference: revolute values are returned
+    nearest to it modulo 2π and solutions are ordered by their distance from it (None: home). Solutions equal modulo
+    2π on every revolute joint (within 1e-4 rad | m) count once. Only verified solutions are returned (at most
+    max_solutions; an empty list when none was found). A redundant arm has infinitely many: this gives a sample.
+    """
+    T = _as_target(T_target)
+    if T.ndim != 2:
+        raise ValueError("ik_solutions takes one (4, 4) target")
+    n = robot.n
+    w = _weights(robot, mask)
+    S = _params(robot, w, tol, max_iter, 0, seed)
+    L, cold = _limits(robot)
+    ref = cold if q_current is None else np.asarray(q_current, dtype=np.float64)
+    if ref.shape != (n,):
+        raise ValueError(f"{robot.name}: q_current must have shape ({n},), got {ref.shape}")
+    rng = np.random.default_rng(seed)
+    lo = np.where(L[:, 2] == 2.0, -math.pi, L[:, 0])
+    hi = np.where(L[:, 2] == 2.0, math.pi, L[:, 1])
+    k = max(int(starts), 1)
+    Q = np.empty((k, 2 * n))
+    Q[:, :n] = rng.uniform(lo, hi, size=(k, n))
+    Q[0, :n] = ref
+    Q[:, n:] = ref
+    P, path, BT = _packed(robot)
+    out = np.empty((k, n + _ik_kernels.NI))
+    _ik_kernels.solve_batch(P, path, BT, L, np.ascontiguousarray(np.repeat(T[None], k, axis=0)), S, Q, out)
+    found = out[out[:, n + 4] > 0.5]
+    order = np.argsort(np.linalg.norm(found[:, :n] - ref, axis=1), kind="stable")
+    rev = L[:, 3] > 0.5
+    kept: list[NDArray[np.float64]] = []
+    results: list[IKResult] = []
+    for row in found[order]:
+        q = row[:n]
+        if any(_same(q, other, rev) for other in kept):
+            continue
+        kept.append(q)
+        results.append(
+            IKResult(
+                q=q.copy(),
+                success=True,
+                position_error=float(row[n]),
+                rotation_error=float(row[n + 1]),
+                iterations=int(row[n + 2]),
+                restarts_used=0,
+            )
+        )
+        if len(results) >= max_solutions:
+            break
+    return results
+
+
+def _same(a: Array, b: Array, revolute: NDArray[np.bool_], tol: float = 1e-4) -> bool:
+    d = a - b
+    d = np.where(revolute, (d + math.pi) % (2 * math.pi) - math.pi, d)
+    return bool(np.max(np.abs(d)) <= tol)

@@ -1,0 +1,423 @@
+"""Scene files: several robots (each from a robot file, with its own base, name and start pose), static boxes, the
+view's up direction and named motions. A file with a top-level `robots:` key is a scene; docs/robot-format.md
+documents the keys. Everything is converted to SI (m, rad, s).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+from typing import Literal
+
+import numpy as np
+import yaml
+
+from app.kinematics.chain import Array, Robot, _frozen
+from app.kinematics.transforms import homogeneous
+
+from . import expr
+from .errors import RobotFileError
+from .loader import (
+    V,
+    check_limits,
+    compile_quantity,
+    compose,
+    is_scene,
+    load_robot,
+    read_color,
+    read_text,
+    read_transform,
+    read_units,
+    robot_from_node,
+)
+
+LoopMode = Literal["none", "loop", "pingpong"]
+
+SCENE_KEYS = ("name", "description", "units", "up", "robots", "bodies", "motions")
+SCENE_ROBOT_KEYS = ("file", "name", "base", "q", "color")
+BODY_KEYS = ("name", "box", "color", "opacity")
+MOTION_KEYS = ("name", "loop", "dt", "keyframes", "sweep", "pose")
+SWEEP_KEYS = ("var", "from", "to", "step", "count")
+LOOP_MODES: tuple[str, ...] = ("none", "loop", "pingpong")
+
+DEFAULT_DT = 0.1  # s between keyframes that give no time (the seed's GIF frame delay)
+DEFAULT_BODY_COLOR = (0.7, 0.7, 0.7)
+MAX_FRAMES = 100_000
+_VAR_NAME = re.compile(r"[A-Za-z_][A-Za-z_0-9]*")
+
+
+@dataclass(frozen=True, eq=False)
+class SceneRobot:
+    """A robot placed in a scene. robot: the model with the scene's base, name and colour applied; q: (n,) start
+    configuration [rad | m]."""
+
+    name: str
+    robot: Robot
+    q: Array
+
+
+@dataclass(frozen=True, eq=False)
+class Body:
+    """A static box. T: (4, 4) pose of the box centre [m]; size: (3,) positive edge lengths [m] along the box's own
+    x, y, z; color: rgb 0..1; opacity: 0..1."""
+
+    name: str
+    T: Array
+    size: Array
+    color: tuple[float, float, float]
+    opacity: float
+
+
+@dataclass(frozen=True, eq=False)
+class Motion:
+    """A keyframed joint path. times: (M,) [s] from 0, increasing; q: robot name -> (M, n) [rad | m];
+    loop: "none" (play once), "loop" (restart) or "pingpong" (forward, then back)."""
+
+    name: str
+    loop: LoopMode
+    times: Array
+    q: Mapping[str, Array]
+
+    @property
+    def robots(self) -> tuple[str, ...]:
+        return tuple(self.q)
+
+    @property
+    def duration(self) -> float:
+        """[s] from the first frame to the last."""
+        return float(self.times[-1] - self.times[0])
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """What a scene file describes. up: (3,) unit view-up axis; source: the file it came from."""
+
+    name: str
+    robots: tuple[SceneRobot, ...]
+    bodies: tuple[Body, ...]
+    up: Array
+    motions: tuple[Motion, ...]
+    source: str | None = None
+    description: str = ""
+
+    def robot(self, name: str) -> SceneRobot:
+        for r in self.robots:
+            if r.name == name:
+                return r
+        raise KeyError(f"scene {self.name} has no robot {name!r}")
+
+    def motion(self, name: str) -> Motion:
+        for m in self.motions:
+            if m.name == name:
+                return m
+        raise KeyError(f"scene {self.name} has no motion {name!r}")
+
+
+def scene_of_robot(robot: Robot, source: str | None = None) -> Scene:
+    """A scene holding one robot at its home pose (what load_scene returns for a plain robot file)."""
+    assert robot.home is not None
+    return Scene(
+        name=robot.name,
+        robots=(SceneRobot(robot.name, robot, robot.home),),
+        bodies=(),
+        up=_frozen([0.0, 0.0, 1.0]),
+        motions=(),
+        source=source,
+        description=robot.description,
+    )
+
+
+# --------------------------------------------------------------------------------------------------------------------
+def _resolve(v: V, base_dir: Path) -> str:
+    """A scene's robot `file`, relative to the scene's folder and not leaving it -> the path to open."""
+    rel = v.text()
+    p = Path(rel)
+    root = base_dir.resolve()
+    target = (base_dir / p).resolve()
+    if p.is_absolute() or not (target == root or root in target.parents):
+        raise v.error("path_escape", file=rel)
+    return os.path.normpath(base_dir / p)
+
+
+def _joint_kinds(robot: Robot) -> list[str]:
+    return ["angle" if r else "length" for r in robot.is_revolute]
+
+
+def _read_q(v: V, robot: Robot) -> Array:
+    """n joint values in the scene file's units -> (n,) [rad | m], within the robot's limits."""
+    vals = v.quantities(_joint_kinds(robot), robot.n)
+    _check(v, vals, robot)
+    return np.array(vals)
+
+
+def _check(v: V, vals: list[float], robot: Robot) -> None:
+    kinds = ["revolute" if r else "prismatic" for r in robot.is_revolute]
+    check_limits(v, vals, kinds, [(float(a), float(b)) for a, b in robot.qlim], v.ctx.units)
+
+
+def _read_robots(v: V, base_dir: Path) -> list[SceneRobot]:
+    items = v.items(what="a list of robots ({file: ..., name: ..., base: ..., q: ...})")
+    if not items:
+        raise v.error("empty_list", item="robot")
+    out: list[SceneRobot] = []
+    seen: dict[str, str] = {}
+    for item in items:
+        e = item.mapping(SCENE_ROBOT_KEYS, required=("file",), what="a robot entry ({file: ..., ...})")
+        robot = load_robot(_resolve(e["file"], base_dir))
+        name = e["name"].text() if "name" in e else robot.name
+        if name in seen:
+            at = e["name"] if "name" in e else item
+            raise at.error("duplicate_name", name=name, first=seen[name], path=item.child_path("name"))
+        seen[name] = item.path
+        changes: dict[str, object] = {"name": name}
+        if "base" in e:  # replaces the robot file's base, like SerialLink(leg, 'base', ...)
+            changes["base"] = read_transform(e["base"])
+        if "color" in e:
+            changes["color"] = read_color(e["color"])
+        robot = robot.replace(**changes)
+        assert robot.home is not None
+        q = _read_q(e["q"], robot) if "q" in e else robot.home
+        out.append(SceneRobot(name, robot, _frozen(q)))
+    return out
+
+
+def _read_bodies(v: V) -> list[Body]:
+    out: list[Body] = []
+    seen: dict[str, str] = {}
+    for i, item in enumerate(v.items(what="a list of bodies")):
+        e = item.mapping(BODY_KEYS, required=("box",), what="a body ({name: ..., box: ...})")
+        name = e["name"].text() if "name" in e else f"body{i + 1}"
+        if name in seen:
+            raise (e["name"] if "name" in e else item).error("duplicate_name", name=name, first=seen[name])
+        seen[name] = item.path
+        T, size = _read_box(e["box"])
+        color = read_color(e["color"]) if "color" in e else DEFAULT_BODY_COLOR
+        opacity = e["opacity"].quantity("plain") if "opacity" in e else 1.0
+        if not 0.0 <= opacity <= 1.0:
+            raise e["opacity"].error("out_of_range", low=0, high=1, value=f"{opacity:.12g}")
+        out.append(Body(name, _frozen(T), _frozen(size), color, opacity))
+    return out
+
+
+def _read_box(v: V) -> tuple[Array, Array]:
+    """{size, pose} (centred) or {corner, edges, pose} (the seed's plotcube(edges, corner)) -> (T (4, 4), size (3,))."""
+    e = v.mapping(("size", "pose", "corner", "edges"), what="a box")
+    pose = read_transform(e.get("pose"))
+    if "size" in e and not ("corner" in e or "edges" in e):
+        size = e["size"].quantities("length", 3)
+        for item, s in zip(e["size"].items(), size, strict=True):
+            if not s > 0:
+                raise item.error("not_positive", value=f"{s / v.ctx.units.length_scale:.12g}")
+        return pose, np.array(size)
+    if "corner" in e and "edges" in e and "size" not in e:
+        corner = np.array(e["corner"].quantities("length", 3))
+        edges = np.array(e["edges"].quantities("length", 3))
+        for item, s in zip(e["edges"].items(), edges, strict=True):
+            if s == 0:
+                raise item.error("zero_edge", value=0)
+        # A negative edge runs from the corner the other way (the walker body's z edge is -0.12).
+        return pose @ homogeneous(None, corner + edges / 2.0), np.abs(edges)
+    raise v.error("box_form")
+
+
+def _read_up(v: V) -> Array:
+    up = v.quantities("plain", 3)
+    if sorted(abs(c) for c in up) != [0.0, 0.0, 1.0]:
+        raise v.error("bad_up", value=str([float(c) for c in up]))
+    return np.array(up, dtype=np.float64)
+
+
+def _read_loop(v: V) -> LoopMode:
+    val = v.scalar()
+    if isinstance(val, bool):  # YAML 1.1 reads "loop: no" / "off" as false
+        return "loop" if val else "none"
+    return v.choice(LOOP_MODES)  # type: ignore[return-value]
+
+
+def _robot_entries(e: Mapping[str, V], robots: Mapping[str, SceneRobot], skip: tuple[str, ...]) -> dict[str, V]:
+    """The entries of a keyframe / pose mapping that name robots; any other key is an unknown robot."""
+    out: dict[str, V] = {}
+    for key, val in e.items():
+        if key in skip:
+            continue
+        if key not in robots:
+            params = {"name": key, "allowed": ", ".join(robots)}
+            sugg = difflib.get_close_matches(key, list(robots), n=1, cutoff=0.6)
+            if sugg:
+                raise val.error("unknown_robot", "did_you_mean", suggestion=sugg[0], **params)
+            raise val.error("unknown_robot", **params)
+        out[key] = val
+    return out
+
+
+def _read_sweep(v: V) -> tuple[str, str, list[float]]:
+    """sweep: {var, from, to, step | count} -> (variable name, its kind, values in SI)."""
+    e = v.mapping(SWEEP_KEYS, required=("var", "from", "to"), what="a sweep ({var, from, to, step})")
+    if ("step" in e) == ("count" in e):
+        raise v.error("sweep_form")
+    var = e["var"].text()
+    if not _VAR_NAME.fullmatch(var) or var in expr.UNITS or var.lower() in ("pi", "nan", "inf", "infinity"):
+        raise e["var"].error("bad_expression", text=var, reason="a variable name is a word like i or s, not a unit")
+    # The variable's kind comes from the first unit written on from/to/step; values without a unit use the
+    # file's unit of that kind, as every other number in the file does.
+    kind = "plain"
+    for key in ("from", "to", "step"):
+        if key in e:
+            unit = _unit_of(e[key])
+            if unit is not None:
+                kind = expr.UNITS[unit][0]
+                break
+    start = e["from"].quantity(kind)
+    stop = e["to"].quantity(kind)
+    if "count" in e:
+        cv = e["count"]
+        count = cv.scalar()
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            raise cv.error("wrong_type", expected="a whole number >= 1", got=cv.describe())
+        if count > MAX_FRAMES:
+            raise cv.error("sweep_too_long", count=count, limit=MAX_FRAMES)
+        values = [start] if count == 1 else list(np.linspace(start, stop, count))
+        return var, kind, [float(x) for x in values]
+    step = e["step"].quantity(kind)
+    # MATLAB's colon a:s:b: a + k·s for k = 0, 1, ... while not past b (a relative tolerance absorbs rounding).
+    span = (stop - start) / step if step != 0 else -1.0
+    if step == 0 or span < -1e-9:
+        raise e["step"].error("sweep_empty", start=_show(e["from"]), stop=_show(e["to"]), step=_show(e["step"]))
+    count = math.floor(span + 1e-9) + 1
+    if count > MAX_FRAMES:
+        raise e["step"].error("sweep_too_long", count=count, limit=MAX_FRAMES)
+    return var, kind, [start + k * step for k in range(count)]
+
+
+def _show(v: V) -> str:
+    return str(v.scalar())
+
+
+def _unit_of(v: V) -> str | None:
+    if not isinstance(v.node, yaml.ScalarNode):
+        return None
+    val = v.scalar()
+    if not isinstance(val, str):
+        return None
+    try:
+        return expr.parse(val).unit
+    except expr.ExprError:
+        return None  # reported when the value itself is read
+
+
+def _read_motion(v: V, robots: Mapping[str, SceneRobot]) -> Motion:
+    e = v.mapping(MOTION_KEYS, required=("name",), what="a motion ({name, keyframes | sweep, ...})")
+    name = e["name"].text()
+    loop = _read_loop(e["loop"]) if "loop" in e else "none"
+    dt = e["dt"].quantity("time") if "dt" in e else DEFAULT_DT
+    if not dt > 0:
+        raise e["dt"].error("not_positive", value=f"{dt:.12g}")
+    has_kf, has_sweep = "keyframes" in e, "sweep" in e
+    if has_kf == has_sweep or (has_kf and "pose" in e):
+        raise v.error("motion_form")
+
+    rows: dict[str, list[list[float]]] = {}
+    times: list[float] = []
+    if has_kf:
+        frames = e["keyframes"].items(what="a list of keyframes ({t: ..., <robot>: [...]})")
+        if not frames:
+            raise e["keyframes"].error("empty_list", item="keyframe")
+        current = {n: [float(x) for x in r.q] for n, r in robots.items()}
+        moved: set[str] = set()
+        for frame in frames:
+            fe = frame.mapping(None, what="a keyframe ({t: ..., <robot>: [...]})")
+            if "t" in fe:
+                t = fe["t"].quantity("time")
+                if times and not t > times[-1]:
+                    raise fe["t"].error("times_order", t=f"{t:.12g}", prev=f"{times[-1]:.12g}")
+            else:
+                t = times[-1] + dt if times else 0.0
+            times.append(t)
+            for rname, qv in _robot_entries(fe, robots, ("t",)).items():
+                current[rname] = [float(x) for x in _read_q(qv, robots[rname].robot)]
+                moved.add(rname)
+            for rname in robots:
+                rows.setdefault(rname, []).append(list(current[rname]))
+        rows = {k: val for k, val in rows.items() if k in moved}
+        if times[0] != 0.0:  # times count from the first keyframe
+            t0 = times[0]
+            times = [t - t0 for t in times]
+    else:
+        var, kind, values = _read_sweep(e["sweep"])
+        if "pose" not in e:
+            raise e["sweep"].error("missing_key", key="pose", path=v.child_path("pose"))
+        entries = _robot_entries(e["pose"].mapping(None, what="a mapping of robot -> joint values"), robots, ())
+        for rname, qv in entries.items():
+            robot = robots[rname].robot
+            items = qv.items(robot.n, what="a list of joint values")
+            fns = [compile_quantity(item, k) for item, k in zip(items, _joint_kinds(robot), strict=True)]
+            frames_q: list[list[float]] = []
+            for x in values:
+                env = {**v.ctx.variables, var: (x, kind)}
+                q = [fn(env) for fn in fns]
+                _check(qv, q, robot)
+                frames_q.append(q)
+            rows[rname] = frames_q
+        times = [k * dt for k in range(len(values))]
+    if not rows:
+        raise v.error("motion_no_robot")
+    q_map = {k: _frozen(np.array(val, dtype=np.float64)) for k, val in rows.items()}
+    return Motion(name, loop, _frozen(times), MappingProxyType(q_map))
+
+
+def scene_from_node(root: V, base_dir: Path, *, default_name: str = "scene", source: str | None = None) -> Scene:
+    """Read a scene file's root value (or a plain robot file's, giving a scene of one)."""
+    if not is_scene(root):
+        return scene_of_robot(robot_from_node(root, default_name=default_name, source=source), source)
+    top = root.mapping(SCENE_KEYS, required=("robots",), what="a scene file")
+    root.ctx.units = read_units(top.get("units"))
+    name = top["name"].text() if "name" in top else default_name
+    description = top["description"].text() if "description" in top else ""
+    up = _read_up(top["up"]) if "up" in top else np.array([0.0, 0.0, 1.0])
+    robots = _read_robots(top["robots"], base_dir)
+    bodies = _read_bodies(top["bodies"]) if "bodies" in top else []
+    by_name = {r.name: r for r in robots}
+    motions: list[Motion] = []
+    seen: dict[str, str] = {}
+    if "motions" in top:
+        for mv in top["motions"].items(what="a list of motions"):
+            m = _read_motion(mv, by_name)
+            if m.name in seen:
+                raise mv.error("duplicate_name", name=m.name, first=seen[m.name], path=mv.child_path("name"))
+            seen[m.name] = mv.path
+            motions.append(m)
+    return Scene(
+        name=name,
+        robots=tuple(robots),
+        bodies=tuple(bodies),
+        up=_frozen(up),
+        motions=tuple(motions),
+        source=source,
+        description=description,
+    )
+
+
+def scene_from_yaml(text: str, file: str = "<text>", base_dir: str | os.PathLike[str] = ".") -> Scene:
+    """A Scene from scene-file YAML text; robot files are resolved relative to base_dir."""
+    return scene_from_node(compose(text, file), Path(base_dir), source=None)
+
+
+def load_scene(path: str | os.PathLike[str]) -> Scene:
+    """Load a scene file, or a plain robot file (.yaml/.yml/.urdf) as a scene of one robot. SI units.
+
+    Raises RobotFileError naming file:line and the key path."""
+    file = str(path)
+    p = Path(path)
+    if p.suffix.lower() not in (".yaml", ".yml"):
+        return scene_of_robot(load_robot(path), file)
+    root = compose(read_text(path), file)
+    return scene_from_node(root, p.parent, default_name=p.stem, source=file)
+
+
+__all__ = ["Body", "Motion", "RobotFileError", "Scene", "SceneRobot", "load_scene", "scene_from_yaml"]

@@ -1,0 +1,917 @@
+"""URDF in and out: a Robot -> URDF text (export), a URDF file -> Robot and its visuals (import).
+
+This is the one module that touches yourdfpy, trimesh's mesh loading and lxml; all three are imported inside the
+functions that need them, because importing yourdfpy and trimesh costs about a second at start-up.
+
+Export. Every Pendant frame becomes a URDF link with exactly that frame ("link1" is the toolbox's link frame 1), so
+RViz and the teach view agree frame by frame:
+
+    world --fixed(base)--> base_link --joint 1--> link1 ... --joint n--> linkn --fixed(tool)--> tool
+
+A joint A_i = origin_i · M(q_i + offset_i) · post_i is written as the URDF joint with origin origin_i · M(offset_i)
+(M(q + o) = M(o) · M(q) for a motion about one fixed axis), so the URDF joint value equals the Pendant q; a non-identity
+post_i (standard DH puts the link's constant part there) becomes a fixed joint from the moving link "link<i>_motion" to
+"link<i>". yourdfpy's own writer drops <mimic>, which is why the XML is written here.
+
+Import. We parse the XML ourselves (lxml, for line numbers) so that a malformed file names the element and line; the
+chain is then checked against yourdfpy's get_transform in the tests. Fixed joints fold into the origin of the next
+movable joint (or into the tool); every movable joint of a tree becomes a Joint with its parent index; mimic joints
+follow their master (a mimic of a mimic is composed; yourdfpy would assume 0 there). URDF is SI, so lengths are metres
+and sliders show degrees.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple
+
+import numpy as np
+
+from ..kinematics.chain import Array, Joint, Mimic, Robot, Units
+from ..kinematics.fk import fk_frames
+from ..kinematics.transforms import homogeneous, matrix_to_rpy, rpy_to_matrix
+from .errors import TEMPLATES, RobotFileError
+from .writer import atomic_write_text
+
+if TYPE_CHECKING:
+    import trimesh
+
+_log = logging.getLogger(__name__)
+
+# Nominal effort limit written to URDF [N·m | N]: Pendant models kinematics only, and URDF requires the attribute.
+NOMINAL_EFFORT = 100.0
+# Nominal link mass [kg] written so Gazebo keeps the moving links (it drops links without <inertial>).
+NOMINAL_MASS = 1.0
+ROOT_LINK = "world"
+BASE_LINK = "base_link"
+TOOL_LINK = "tool"
+SIDECAR_SUFFIX = ".pendant.yaml"
+SIDECAR_KEYS = ("tip",)
+# Speed limits given to imported joints whose <limit> has no velocity [rad/s | m/s].
+DEFAULT_QD_REVOLUTE = math.pi
+DEFAULT_QD_PRISMATIC = 0.5
+
+GREY = (0.72, 0.74, 0.78, 1.0)
+ORANGE = (0.95, 0.55, 0.15, 1.0)
+DARK = (0.25, 0.27, 0.3, 1.0)
+
+
+# --- errors -----------------------------------------------------------------------------------------------------
+# code -> English template for URDF problems, registered into errors.TEMPLATES (codes already there are reused:
+# duplicate_name, qlim_order, yaml_syntax, unknown_key, wrong_type, file_unreadable).
+URDF_TEMPLATES: dict[str, str] = {
+    "urdf_xml": "not well-formed XML: {reason}",
+    "urdf_xacro": "this is a xacro file; expand it first: xacro {name} > robot.urdf",
+    "urdf_root": "the root element must be <robot>, got <{tag}>",
+    "urdf_missing_attr": "missing attribute '{attr}'",
+    "urdf_numbers": '{attr}="{text}": expected {count} finite number(s)',
+    "urdf_geometry": "expected one geometry: box, cylinder, sphere or mesh",
+    "urdf_joint_type": "type '{type}' is not supported; expected revolute, continuous, prismatic or fixed",
+    "urdf_missing_element": "missing <{what}>",
+    "urdf_prismatic_limit": "a prismatic joint needs <limit lower=... upper=... effort=... velocity=...>",
+    "urdf_zero_axis": "the joint axis must be a non-zero vector",
+    "urdf_unknown_link": "{role} link '{link}' is not defined by any <link>",
+    "urdf_two_parents": "link '{link}' already has parent joint '{other}'; a URDF is a tree",
+    "urdf_no_root": "no root link: the joints form a cycle",
+    "urdf_many_roots": "several root links {roots}; connect them with joints",
+    "urdf_disconnected": "the joint is not connected to the root link",
+    "urdf_no_joints": "the URDF has no revolute, continuous or prismatic joint",
+    "urdf_unknown_tip": "tip link '{tip}' is not a link of this URDF; candidates: {allowed}",
+    "urdf_tip_fixed": "tip link '{tip}' is not moved by any joint; candidates: {allowed}",
+    "urdf_mimic_target": "mimics '{target}', which is not a movable joint",
+    "urdf_mimic_cycle": "the mimic joints form a cycle",
+    "urdf_mesh_escape": "mesh '{filename}' resolves to {resolved}, outside the robot directory {root}; "
+    "meshes must live inside it",
+    "urdf_mesh_missing": "mesh '{filename}' not found (looked at {resolved})",
+    "urdf_mesh_bad": "cannot read mesh '{filename}': {reason}",
+    "urdf_none_found": "no .urdf file in this folder or its urdf/ folder",
+    "urdf_several": "several URDF files {names}; name the one to load",
+}
+for _code, _text in URDF_TEMPLATES.items():
+    TEMPLATES.setdefault(_code, _text)
+
+
+def _error(
+    code: str, file: str | Path | None = None, line: int | None = None, element: str = "", **params: Any
+) -> RobotFileError:
+    """A RobotFileError for a URDF problem; element ("<joint name='j2'> <origin>") goes where a YAML key path would."""
+    return RobotFileError(code, params, file=None if file is None else str(file), line=line, path=element)
+
+
+# --- small transforms -------------------------------------------------------------------------------------------
+def _axis_angle(axis: Array, angle: float) -> Array:
+    """Rotation (3, 3) about the unit axis by angle [rad] (Rodrigues)."""
+    x, y, z = (float(v) for v in axis)
+    c, s = math.cos(angle), math.sin(angle)
+    C = 1.0 - c
+    return np.array(
+        [
+            [c + x * x * C, x * y * C - z * s, x * z * C + y * s],
+            [y * x * C + z * s, c + y * y * C, y * z * C - x * s],
+            [z * x * C - y * s, z * y * C + x * s, c + z * z * C],
+        ]
+    )
+
+
+def _motion(joint: Joint, v: float) -> Array:
+    """M(v) (4, 4): rotation about / translation along joint.axis by v [rad | m]."""
+    if joint.is_revolute:
+        return homogeneous(_axis_angle(joint.axis, v))
+    return homogeneous(None, joint.axis * v)
+
+
+def _is_identity(T: Array, tol: float = 1e-15) -> bool:
+    return bool(np.allclose(T, np.eye(4), rtol=0.0, atol=tol))
+
+
+def _z_to(direction: Array) -> Array:
+    """A rotation (3, 3) taking local z onto the unit `direction` (for cylinders and boxes along an axis)."""
+    z = direction / np.linalg.norm(direction)
+    # y as the helper keeps x = ex for an axis along z (identity rotation, readable rpy="0 0 0").
+    helper = np.array([0.0, 1.0, 0.0]) if abs(z[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+# --- export -----------------------------------------------------------------------------------------------------
+def _num(x: float) -> str:
+    """Shortest text that reads back as the same float; |x| < 1e-15 written as 0 (cos(π/2) = 6e-17)."""
+    x = float(x)
+    if abs(x) < 1e-15:
+        return "0"
+    text = repr(x)
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _nums(values: Sequence[float] | Array) -> str:
+    return " ".join(_num(v) for v in values)
+
+
+def _unique_names(robot: Robot) -> list[str]:
+    names: list[str] = []
+    seen: set[str] = {"world_to_base", "tool_fixed"}  # the fixed joints robot_to_urdf adds itself
+    for i, j in enumerate(robot.joints):
+        base = "".join(ch if ch.isalnum() or ch in "_-." else "_" for ch in j.name) or f"joint{i + 1}"
+        name, k = base, 2
+        while name in seen:
+            name, k = f"{base}_{k}", k + 1
+        seen.add(name)
+        names.append(name)
+    return names
+
+
+def _robot_size(robot: Robot) -> float:
+    """A length [m] the drawn primitives scale with: the spread of the frame origins over a few configurations."""
+    qs = [np.asarray(robot.home, dtype=np.float64), np.zeros(robot.n)]
+    lim = np.where(np.isfinite(robot.qlim), robot.qlim, 0.0)
+    qs += [lim[:, 0], lim[:, 1], lim.mean(axis=1)]
+    pts = np.concatenate([fk_frames(robot, q)[:, :3, 3] for q in qs])
+    size = float(np.max(np.linalg.norm(pts - pts.mean(axis=0), axis=1))) * 2.0
+    return size if size > 1e-6 else 0.1
+
+
+@dataclass
+class _Xml:
+    """A tiny indented XML writer (elements in, text out) — enough for URDF, no dependency."""
+
+    lines: list[str]
+
+    def el(self, depth: int, tag: str, body: str = "", **attrs: str) -> None:
+        text = " ".join(f'{k}="{_attr(v)}"' for k, v in attrs.items())
+        head = f"{tag} {text}" if text else tag
+        pad = "  " * depth
+        self.lines.append(f"{pad}<{head}/>" if not body else f"{pad}<{head}>{body}</{tag}>")
+
+    def open(self, depth: int, tag: str, **attrs: str) -> None:
+        text = " ".join(f'{k}="{_attr(v)}"' for k, v in attrs.items())
+        self.lines.append("  " * depth + (f"<{tag} {text}>" if text else f"<{tag}>"))
+
+    def close(self, depth: int, tag: str) -> None:
+        self.lines.append("  " * depth + f"</{tag}>")
+
+
+def _attr(v: str) -> str:
+    return v.replace("&", "&amp;").replace('"', "&quot;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+@dataclass(frozen=True)
+class _Shape:
+    """One drawn primitive: kind, size (box: x y z; cylinder: radius length; sphere: radius) [m], pose in its link."""
+
+    kind: Literal["box", "cylinder", "sphere"]
+    size: tuple[float, ...]
+    T: Array
+    material: str
+
+
+def _segment(p0: Array, p1: Array, radius: float, material: str) -> list[_Shape]:
+    d = np.asarray(p1, dtype=np.float64) - np.asarray(p0, dtype=np.float64)
+    length = float(np.linalg.norm(d))
+    if length < 1e-9:
+        return []
+    T = homogeneous(_z_to(d), (np.asarray(p0) + np.asarray(p1)) / 2.0)
+    return [_Shape("cylinder", (radius, length), T, material)]
+
+
+def _joint_shapes(robot: Robot, i: int, r: float) -> tuple[list[_Shape], list[_Shape]]:
+    """(shapes on the parent link, shapes on the moving link) for joint i."""
+    j = robot.joints[i]
+    on_parent = _segment(np.zeros(3), j.origin[:3, 3], r, "pendant_link")
+    on_motion: list[_Shape] = []
+    rot = _z_to(j.axis)
+    if j.is_revolute:
+        on_motion.append(_Shape("cylinder", (1.6 * r, 4.0 * r), homogeneous(rot), "pendant_joint"))
+    else:
+        lo, hi = (float(v) for v in j.qlim)
+        if math.isfinite(lo) and math.isfinite(hi) and hi > lo:
+            # The guide is fixed to the parent and spans the stroke; the carriage rides on the moving link.
+            origin = j.origin @ _motion(j, j.offset)
+            centre = origin @ homogeneous(rot, j.axis * (lo + hi) / 2.0)
+            on_parent.append(_Shape("box", (1.4 * r, 1.4 * r, hi - lo), centre, "pendant_link"))
+        on_motion.append(_Shape("box", (2.4 * r, 2.4 * r, 2.4 * r), homogeneous(rot), "pendant_joint"))
+    on_motion += _segment(np.zeros(3), j.post[:3, 3], r, "pendant_link")
+    return on_parent, on_motion
+
+
+def robot_to_urdf(robot: Robot, geometry: bool = True) -> str:
+    """The robot as URDF text (SI). URDF joint values equal Pendant q; link "link<i>" is Pendant frame i
+    (fk_frames(robot, q)[i]), "base_link" the base frame, "tool" the tool frame, "world" the root.
+
+    geometry: add visual and collision primitives (cylinders on revolute axes, boxes on prismatic ones, cylinders along
+    the links) sized from the robot's extent, and nominal inertials so Gazebo keeps the moving links.
+    """
+    names = _unique_names(robot)
+    frame_link = [BASE_LINK] + [f"link{i + 1}" for i in range(len(robot.joints))]
+    size = _robot_size(robot)
+    r = 0.03 * size
+    shapes: dict[str, list[_Shape]] = {name: [] for name in [BASE_LINK, *frame_link, TOOL_LINK]}
+    links: list[str] = [ROOT_LINK, BASE_LINK]
+    moving: set[str] = set()  # the links a joint moves (they get a nominal inertial)
+    joints_xml = _Xml([])
+    if geometry:
+        shapes[BASE_LINK].append(_Shape("cylinder", (3.0 * r, r), homogeneous(None, [0, 0, -r / 2]), "pendant_base"))
+
+    for i, j in enumerate(robot.joints):
+        parent_link = frame_link[j.parent + 1]
+        child_link = frame_link[i + 1]
+        moving_link = child_link if _is_identity(j.post) else f"{child_link}_motion"
+        if moving_link != child_link:
+            links.append(moving_link)
+            shapes.setdefault(moving_link, [])
+        links.append(child_link)
+        moving.add(moving_link)
+        if geometry:
+            on_parent, on_motion = _joint_shapes(robot, i, r)
+            shapes[parent_link] += on_parent
+            shapes[moving_link] += on_motion
+        _write_joint(joints_xml, robot, i, names, parent_link, moving_link)
+        if moving_link != child_link:
+            joints_xml.open(1, "joint", name=f"{names[i]}_post", type="fixed")
+            _write_link_pair(joints_xml, moving_link, child_link, j.post)
+            joints_xml.close(1, "joint")
+
+    tip_link = frame_link[robot.tip + 1]
+    links.append(TOOL_LINK)
+    if geometry:
+        shapes[tip_link] += _segment(np.zeros(3), robot.tool[:3, 3], 0.6 * r, "pendant_link")
+        shapes[TOOL_LINK].append(_Shape("sphere", (0.9 * r,), np.eye(4), "pendant_tool"))
+
+    out = _Xml(['<?xml version="1.0"?>'])
+    out.lines.append(
+        f"<!-- {robot.name}: written by Pendant{' from ' + robot.source if robot.source else ''}. "
+        "Joint values equal Pendant q (offsets are folded into the joint origins); link<i> is frame i. -->"
+    )
+    out.open(0, "robot", name=robot.name)
+    color = (*robot.color, 1.0) if robot.color is not None else GREY
+    for name, rgba in (
+        ("pendant_link", color),
+        ("pendant_joint", ORANGE),
+        ("pendant_base", DARK),
+        ("pendant_tool", ORANGE),
+    ):
+        out.open(1, "material", name=name)
+        out.el(2, "color", rgba=_nums(rgba))
+        out.close(1, "material")
+    for name in links:
+        link_shapes = shapes.get(name, [])
+        has_mass = geometry and name in moving
+        if not link_shapes and not has_mass:
+            out.el(1, "link", name=name)
+            continue
+        out.open(1, "link", name=name)
+        for tag in ("visual", "collision"):
+            for s in link_shapes:
+                _write_shape(out, tag, s)
+        if has_mass:
+            inertia = _num(0.4 * NOMINAL_MASS * r * r)  # a solid sphere of radius r
+            out.open(2, "inertial")
+            out.el(3, "mass", value=_num(NOMINAL_MASS))
+            out.el(3, "inertia", ixx=inertia, ixy="0", ixz="0", iyy=inertia, iyz="0", izz=inertia)
+            out.close(2, "inertial")
+        out.close(1, "link")
+
+    out.open(1, "joint", name="world_to_base", type="fixed")
+    _write_link_pair(out, ROOT_LINK, BASE_LINK, robot.base)
+    out.close(1, "joint")
+    out.lines += joints_xml.lines
+    out.open(1, "joint", name="tool_fixed", type="fixed")
+    _write_link_pair(out, tip_link, TOOL_LINK, robot.tool)
+    out.close(1, "joint")
+    out.close(0, "robot")
+    return "\n".join(out.lines) + "\n"
+
+
+def _write_origin(out: _Xml, depth: int, T: Array) -> None:
+    out.el(depth, "origin", xyz=_nums(T[:3, 3]), rpy=_nums(matrix_to_rpy(T)))
+
+
+def _write_link_pair(out: _Xml, parent: str, child: str, T: Array) -> None:
+    out.el(2, "parent", link=parent)
+    out.el(2, "child", link=child)
+    _write_origin(out, 2, T)
+
+
+def _write_shape(out: _Xml, tag: str, s: _Shape) -> None:
+    out.open(2, tag)
+    _write_origin(out, 3, s.T)
+    out.open(3, "geometry")
+    if s.kind == "box":
+        out.el(4, "box", size=_nums(s.size))
+    elif s.kind == "cylinder":
+        out.el(4, "cylinder", radius=_num(s.size[0]), length=_num(s.size[1]))
+    else:
+        out.el(4, "sphere", radius=_num(s.size[0]))
+    out.close(3, "geometry")
+    if tag == "visual":
+        out.el(3, "material", name=s.material)
+    out.close(2, tag)
+
+
+def _write_joint(out: _Xml, robot: Robot, i: int, names: list[str], parent: str, child: str) -> None:
+    j = robot.joints[i]
+    lo, hi = (float(v) for v in j.qlim)
+    if j.mimic is not None:
+        master = robot.joints[robot.active[j.mimic.joint]]
+        lo, hi = (float(v) for v in master.qlim)
+        ends = sorted((j.mimic.multiplier * lo + j.mimic.offset, j.mimic.multiplier * hi + j.mimic.offset))
+        lo, hi = ends[0], ends[1]
+    if j.is_revolute:
+        kind = "continuous" if j.continuous or not (math.isfinite(lo) and math.isfinite(hi)) else "revolute"
+    else:
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            raise ValueError(f"joint {j.name}: a prismatic joint needs finite limits for URDF, got [{lo}, {hi}]")
+        kind = "prismatic"
+    out.open(1, "joint", name=names[i], type=kind)
+    out.el(2, "parent", link=parent)
+    out.el(2, "child", link=child)
+    _write_origin(out, 2, j.origin @ _motion(j, j.offset))
+    out.el(2, "axis", xyz=_nums(j.axis))
+    limit = {"effort": _num(NOMINAL_EFFORT), "velocity": _num(j.qd_max)}
+    if kind != "continuous":
+        limit = {"lower": _num(lo), "upper": _num(hi), **limit}
+    out.el(2, "limit", **limit)
+    if j.mimic is not None:
+        master_name = names[robot.active[j.mimic.joint]]
+        out.el(2, "mimic", joint=master_name, multiplier=_num(j.mimic.multiplier), offset=_num(j.mimic.offset))
+    out.close(1, "joint")
+
+
+def export_urdf(robot: Robot, path: str | Path, geometry: bool = True) -> Path:
+    """Write robot_to_urdf(robot) to path atomically; returns the path."""
+    return atomic_write_text(path, robot_to_urdf(robot, geometry=geometry))
+
+
+def validate_urdf(text: str) -> None:
+    """Load URDF text with yourdfpy and run its strict validation; raises ValueError listing yourdfpy's complaints."""
+    import io
+
+    import yourdfpy
+
+    model = yourdfpy.URDF.load(io.BytesIO(text.encode("utf-8")), load_meshes=False, build_scene_graph=False)
+    if not model.validate():
+        raise ValueError("yourdfpy rejects the URDF: " + "; ".join(str(e) for e in model.errors))
+
+
+# --- import: parsing --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Geom:
+    kind: Literal["box", "cylinder", "sphere", "mesh"]
+    size: tuple[float, ...] = ()
+    filename: str = ""
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class _UVisual:
+    T: Array
+    geom: _Geom
+    rgba: tuple[float, float, float, float] | None
+    line: int | None
+
+
+@dataclass(frozen=True)
+class _ULink:
+    name: str
+    line: int | None
+    visuals: tuple[_UVisual, ...]
+    collisions: tuple[_UVisual, ...]
+
+
+@dataclass(frozen=True)
+class _UJoint:
+    name: str
+    type: str
+    parent: str
+    child: str
+    origin: Array
+    axis: Array
+    lower: float | None
+    upper: float | None
+    velocity: float | None
+    has_limit: bool
+    mimic: tuple[str, float, float] | None
+    line: int | None
+
+
+@dataclass(frozen=True)
+class _UModel:
+    name: str
+    links: tuple[_ULink, ...]
+    joints: tuple[_UJoint, ...]
+    path: Path
+
+
+class _Parser:
+    """Reads the subset of URDF Pendant uses, naming element and line in every complaint."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.materials: dict[str, tuple[float, float, float, float]] = {}
+
+    def fail(self, el: Any, code: str, **params: Any) -> RobotFileError:
+        return _error(code, self.path, getattr(el, "sourceline", None), _describe(el), **params)
+
+    def floats(self, el: Any, attr: str, n: int, default: str | None = None) -> tuple[float, ...]:
+        text = el.get(attr, default)
+        if text is None:
+            raise self.fail(el, "urdf_missing_attr", attr=attr)
+        try:
+            values = tuple(float(v) for v in text.replace(",", " ").split())
+        except ValueError:
+            raise self.fail(el, "urdf_numbers", attr=attr, text=text, count=n) from None
+        if len(values) != n or not all(math.isfinite(v) for v in values):
+            raise self.fail(el, "urdf_numbers", attr=attr, text=text, count=n)
+        return values
+
+    def opt_float(self, el: Any, attr: str) -> float | None:
+        return None if el.get(attr) is None else self.floats(el, attr, 1)[0]
+
+    def origin(self, parent: Any) -> Array:
+        el = parent.find("origin")
+        if el is None:
+            return np.eye(4)
+        xyz = self.floats(el, "xyz", 3, "0 0 0")
+        rpy = self.floats(el, "rpy", 3, "0 0 0")
+        return homogeneous(rpy_to_matrix(rpy), xyz)
+
+    def name(self, el: Any) -> str:
+        name = el.get("name")
+        if not name:
+            raise self.fail(el, "urdf_missing_attr", attr="name")
+        return str(name)
+
+    def color(self, el: Any) -> tuple[float, float, float, float] | None:
+        mat = el.find("material")
+        if mat is None:
+            return None
+        c = mat.find("color")
+        if c is not None:
+            r, g, b, a = self.floats(c, "rgba", 4)
+            return (r, g, b, a)
+        ref = mat.get("name")
+        return self.materials.get(ref) if ref else None
+
+    def geometry(self, owner: Any) -> _Geom:
+        g = owner.find("geometry")
+        if g is None or len(g) == 0:
+            raise self.fail(owner, "urdf_geometry")
+        shape = g[0]
+        tag = shape.tag
+        if tag == "box":
+            return _Geom("box", self.floats(shape, "size", 3))
+        if tag == "cylinder":
+            return _Geom("cylinder", (self.floats(shape, "radius", 1)[0], self.floats(shape, "length", 1)[0]))
+        if tag == "sphere":
+            return _Geom("sphere", self.floats(shape, "radius", 1))
+        if tag == "mesh":
+            filename = shape.get("filename")
+            if not filename:
+                raise self.fail(shape, "urdf_missing_attr", attr="filename")
+            sx, sy, sz = self.floats(shape, "scale", 3, "1 1 1")
+            return _Geom("mesh", filename=str(filename), scale=(sx, sy, sz))
+        raise self.fail(shape, "urdf_geometry")
+
+    def link(self, el: Any) -> _ULink:
+        name = self.name(el)
+        visuals = tuple(
+            _UVisual(self.origin(v), self.geometry(v), self.color(v), v.sourceline) for v in el.findall("visual")
+        )
+        collisions = tuple(
+            _UVisual(self.origin(v), self.geometry(v), None, v.sourceline) for v in el.findall("collision")
+        )
+        return _ULink(name, el.sourceline, visuals, collisions)
+
+    def joint(self, el: Any) -> _UJoint:
+        name = self.name(el)
+        jtype = el.get("type")
+        if jtype not in ("revolute", "continuous", "prismatic", "fixed"):
+            # floating and planar joints are valid URDF but not 1-DOF: the chain model has no place for them.
+            raise self.fail(el, "urdf_joint_type", type=jtype)
+        ends = []
+        for tag in ("parent", "child"):
+            sub = el.find(tag)
+            if sub is None or not sub.get("link"):
+                raise self.fail(el, "urdf_missing_element", what=f"{tag} link=...")
+            ends.append(str(sub.get("link")))
+        axis_el = el.find("axis")
+        axis = np.array(self.floats(axis_el, "xyz", 3, "1 0 0") if axis_el is not None else (1.0, 0.0, 0.0))
+        if jtype != "fixed" and not np.linalg.norm(axis) > 1e-12:
+            raise self.fail(axis_el, "urdf_zero_axis")
+        lim = el.find("limit")
+        lower = upper = velocity = None
+        if lim is not None:
+            lower, upper, velocity = (self.opt_float(lim, a) for a in ("lower", "upper", "velocity"))
+            if jtype in ("revolute", "prismatic"):
+                # URDF: lower and upper default to 0.
+                lower, upper = lower or 0.0, upper or 0.0
+                if lower > upper:
+                    raise self.fail(lim, "qlim_order", low=lower, high=upper)
+        elif jtype == "prismatic" and el.find("mimic") is None:
+            raise self.fail(el, "urdf_prismatic_limit")
+        mimic = None
+        m = el.find("mimic")
+        if m is not None:
+            if not m.get("joint"):
+                raise self.fail(m, "urdf_missing_attr", attr="joint")
+            mult = self.opt_float(m, "multiplier")
+            off = self.opt_float(m, "offset")
+            mimic = (str(m.get("joint")), 1.0 if mult is None else mult, 0.0 if off is None else off)
+        return _UJoint(
+            name, jtype, ends[0], ends[1], self.origin(el), axis, lower, upper, velocity, lim is not None, mimic,
+            el.sourceline,
+        )  # fmt: skip
+
+    def parse(self) -> _UModel:
+        from lxml import etree
+
+        try:
+            root = etree.parse(str(self.path), etree.XMLParser(remove_comments=True)).getroot()
+        except OSError as e:
+            raise _error("file_unreadable", self.path, reason=str(e)) from None
+        except etree.XMLSyntaxError as e:
+            raise _error("urdf_xml", self.path, e.lineno, reason=e.msg) from None
+        for el in root.iter():
+            tag = el.tag if isinstance(el.tag, str) else ""
+            if "xacro" in tag or any("xacro" in str(k) for k in el.attrib) or "${" in " ".join(el.attrib.values()):
+                raise self.fail(el, "urdf_xacro", name=self.path.name)
+        if root.tag != "robot":
+            raise self.fail(root, "urdf_root", tag=root.tag)
+        name = self.name(root)
+        for mat in root.findall("material"):
+            c = mat.find("color")
+            if mat.get("name") and c is not None:
+                r, g, b, a = self.floats(c, "rgba", 4)
+                self.materials[str(mat.get("name"))] = (r, g, b, a)
+        links = tuple(self.link(el) for el in root.findall("link"))
+        joints = tuple(self.joint(el) for el in root.findall("joint"))
+        return _UModel(name, links, joints, self.path)
+
+
+def _tag(tag: str, name: str) -> str:
+    return f"<{tag} name='{name}'>"
+
+
+def _describe(el: Any) -> str:
+    if el is None:
+        return ""
+    tag = el.tag if isinstance(el.tag, str) else "?"
+    text = _tag(tag, el.get("name")) if el.get("name") else f"<{tag}>"
+    parent = el.getparent()
+    while parent is not None and parent.getparent() is not None and parent.get("name") is None:
+        parent = parent.getparent()
+    if parent is not None and parent.get("name") and parent.tag != "robot":
+        text = f"{_tag(parent.tag, parent.get('name'))} {text}"
+    return text
+
+
+# --- import: the tree -------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Tree:
+    """The URDF folded into the chain model: joints in Pendant order and, per link, the frame that carries it."""
+
+    model: _UModel
+    order: tuple[int, ...]  # URDF joint indices of the movable joints, in Pendant joint order
+    parents: tuple[int, ...]  # Pendant parent index per movable joint
+    origins: tuple[Array, ...]  # folded origin per movable joint
+    link_frame: dict[str, tuple[int, Array]]  # link -> (Pendant joint index or -1, T_frame_link)
+    depth: dict[str, int]  # link -> movable joints from the root
+
+
+def _build_tree(model: _UModel) -> _Tree:
+    where = model.path
+    link_line = {lk.name: lk.line for lk in model.links}
+    if len(link_line) != len(model.links):
+        dup = next(lk for i, lk in enumerate(model.links) if lk.name in {m.name for m in model.links[:i]})
+        first_line = next(lk.line for lk in model.links if lk.name == dup.name)
+        raise _error(
+            "duplicate_name", where, dup.line, _tag("link", dup.name), name=dup.name, first=f"line {first_line}"
+        )
+    seen_joints: set[str] = set()
+    child_of: dict[str, int] = {}
+    for k, j in enumerate(model.joints):
+        key = _tag("joint", j.name)
+        if j.name in seen_joints:
+            first_line = next(o.line for o in model.joints if o.name == j.name)
+            raise _error("duplicate_name", where, j.line, key, name=j.name, first=f"line {first_line}")
+        seen_joints.add(j.name)
+        for role, ln in (("parent", j.parent), ("child", j.child)):
+            if ln not in link_line:
+                raise _error("urdf_unknown_link", where, j.line, key, role=role, link=ln)
+        if j.child in child_of:
+            other = model.joints[child_of[j.child]].name
+            raise _error("urdf_two_parents", where, j.line, key, link=j.child, other=other)
+        child_of[j.child] = k
+    roots = [lk.name for lk in model.links if lk.name not in child_of]
+    if len(roots) != 1:
+        raise _error("urdf_many_roots" if roots else "urdf_no_root", where, None, "<robot>", roots=roots)
+
+    link_frame: dict[str, tuple[int, Array]] = {roots[0]: (-1, np.eye(4))}
+    depth = {roots[0]: 0}
+    order: list[int] = []
+    parents: list[int] = []
+    origins: list[Array] = []
+    pending = list(range(len(model.joints)))
+    # Stable topological order: the first joint in file order whose parent link is placed goes next, so a file
+    # written root-first keeps its order (and yourdfpy's actuated-joint order).
+    while pending:
+        ready = next((k for k in pending if model.joints[k].parent in link_frame), None)
+        if ready is None:
+            j = model.joints[pending[0]]
+            raise _error("urdf_disconnected", where, j.line, _tag("joint", j.name))
+        k = ready
+        pending.remove(k)
+        j = model.joints[k]
+        frame, T = link_frame[j.parent]
+        if j.type == "fixed":
+            link_frame[j.child] = (frame, T @ j.origin)
+            depth[j.child] = depth[j.parent]
+        else:
+            order.append(k)
+            parents.append(frame)
+            origins.append(T @ j.origin)
+            link_frame[j.child] = (len(order) - 1, np.eye(4))
+            depth[j.child] = depth[j.parent] + 1
+    return _Tree(model, tuple(order), tuple(parents), tuple(origins), link_frame, depth)
+
+
+def _sidecar_tip(path: Path) -> str | None:
+    side = path.with_suffix(SIDECAR_SUFFIX)
+    if not side.is_file():
+        return None
+    import yaml
+
+    try:
+        data = yaml.safe_load(side.read_text(encoding="utf-8")) or {}
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        raise _error("yaml_syntax", side, mark.line + 1 if mark else None, problem=str(e)) from None
+    if not isinstance(data, dict):
+        raise _error("wrong_type", side, expected="a mapping such as 'tip: tool0'", got=type(data).__name__)
+    for key in data:
+        if key not in SIDECAR_KEYS:
+            raise _error("unknown_key", side, element=str(key), key=key, allowed=list(SIDECAR_KEYS))
+    tip = data.get("tip")
+    if tip is not None and not isinstance(tip, str):
+        raise _error("wrong_type", side, element="tip", expected="a link name", got=type(tip).__name__)
+    return tip
+
+
+def _candidates(tree: _Tree) -> list[str]:
+    parents = {j.parent for j in tree.model.joints}
+    file_order = {lk.name: i for i, lk in enumerate(tree.model.links)}
+    leaves = [lk.name for lk in tree.model.links if lk.name not in parents and tree.depth.get(lk.name, 0) > 0]
+    return sorted(leaves, key=lambda n: (-tree.depth[n], file_order[n]))
+
+
+def _read(path: str | Path) -> tuple[Path, _Tree]:
+    p = Path(path)
+    tree = _build_tree(_Parser(p).parse())
+    if not tree.order:
+        raise _error("urdf_no_joints", p, None, "<robot>")
+    return p, tree
+
+
+def tip_candidates(path: str | Path) -> list[str]:
+    """Links that end a chain of movable joints, longest chain first, ties in file order: the default tip first,
+    then the alternatives (any link name is accepted as a tip)."""
+    return _candidates(_read(path)[1])
+
+
+def load_urdf(path: str | Path, tip: str | None = None) -> Robot:
+    """A Robot from a URDF file (SI; Robot.units are m and deg for display).
+
+    tip: the link whose pose is the tool (readout, IK, workspace); default the `tip` key of `<stem>.pendant.yaml`
+    beside the file, else tip_candidates(path)[0]. Robot.tool is the fixed transform from the tip joint's frame to that
+    link. Joints keep their URDF names; q order is the file order of the non-mimic movable joints (root first).
+    """
+    p, tree = _read(path)
+    model = tree.model
+    tip_name = tip or _sidecar_tip(p) or _candidates(tree)[0]
+    if tip_name not in tree.link_frame:
+        raise _error("urdf_unknown_tip", p, element="tip", tip=tip_name, allowed=_candidates(tree))
+    tip_frame, tool = tree.link_frame[tip_name]
+    if tip_frame < 0:
+        raise _error("urdf_tip_fixed", p, element="tip", tip=tip_name, allowed=_candidates(tree))
+
+    ujoints = [model.joints[k] for k in tree.order]
+    index = {j.name: i for i, j in enumerate(ujoints)}
+    active = [i for i, j in enumerate(ujoints) if j.mimic is None]
+    coord = {ji: c for c, ji in enumerate(active)}
+
+    def master_of(i: int, hops: int = 0) -> tuple[int, float, float]:
+        j = ujoints[i]
+        assert j.mimic is not None
+        key = _tag("joint", j.name) + " <mimic>"
+        target = j.mimic[0]
+        if target not in index:
+            raise _error("urdf_mimic_target", p, j.line, key, target=target)
+        if hops > len(ujoints):
+            raise _error("urdf_mimic_cycle", p, j.line, key)
+        t = index[target]
+        if ujoints[t].mimic is None:
+            return coord[t], j.mimic[1], j.mimic[2]
+        # v_t = m_t · q + o_t, v = m · v_t + o  ->  v = (m · m_t) · q + (m · o_t + o)
+        c, mt, ot = master_of(t, hops + 1)
+        return c, j.mimic[1] * mt, j.mimic[1] * ot + j.mimic[2]
+
+    joints: list[Joint] = []
+    for i, j in enumerate(ujoints):
+        prismatic = j.type == "prismatic"
+        mimic = Mimic(*master_of(i)) if j.mimic is not None else None
+        if j.type == "continuous" or (not prismatic and not j.has_limit):
+            # Continuous joints show ±180° on the sliders (and may wrap); a revolute joint without <limit> gets the
+            # toolbox default ±180°.
+            qlim = (-math.pi, math.pi)
+        elif mimic is not None and not j.has_limit:
+            qlim = (-math.inf, math.inf)
+        else:
+            assert j.lower is not None and j.upper is not None
+            qlim = (j.lower, j.upper)
+        vel = j.velocity if j.velocity and j.velocity > 0 else None
+        joints.append(
+            Joint(
+                name=j.name,
+                kind="prismatic" if prismatic else "revolute",
+                origin=tree.origins[i],
+                axis=j.axis,
+                qlim=np.array(qlim),
+                parent=tree.parents[i],
+                mimic=mimic,
+                qd_max=vel or (DEFAULT_QD_PRISMATIC if prismatic else DEFAULT_QD_REVOLUTE),
+                continuous=j.type == "continuous",
+            )
+        )
+    lim = np.array([joints[i].qlim for i in active]).reshape(-1, 2)
+    home = np.clip(np.zeros(len(active)), lim[:, 0], lim[:, 1])
+    return Robot(
+        name=model.name,
+        joints=tuple(joints),
+        tool=tool,
+        tip=tip_frame,
+        home=home,
+        units=Units(length="m", angle="deg"),
+        source=str(p),
+    )
+
+
+# --- import: visuals --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Primitive:
+    """A geometric primitive centred on its frame: box size (x, y, z); cylinder (radius, length) along z; sphere
+    (radius,) [m]."""
+
+    kind: Literal["box", "cylinder", "sphere"]
+    size: tuple[float, ...]
+
+
+class UrdfVisual(NamedTuple):
+    """One thing to draw: its world pose is fk_frames(robot, q)[frame] @ T_frame_visual.
+
+    frame indexes fk_frames' output (0 = base, i + 1 = joint i's frame); geometry is a trimesh.Trimesh (scale applied)
+    or a Primitive; rgba in 0..1 or None for the viewer's default; link is the URDF link it belongs to.
+    """
+
+    frame: int
+    T_frame_visual: Array
+    geometry: trimesh.Trimesh | Primitive
+    rgba: tuple[float, float, float, float] | None
+    link: str
+
+
+def default_root(path: str | Path) -> Path:
+    """The directory meshes must stay inside by default: the URDF's directory, or its parent when the URDF sits in a
+    `urdf/` folder (the ROS package layout pkg/urdf/ beside pkg/meshes/)."""
+    d = Path(path).resolve().parent
+    return d.parent if d.name == "urdf" else d
+
+
+def resolve_mesh_path(filename: str, urdf_path: str | Path, root: str | Path | None = None) -> Path:
+    """The file a <mesh filename> names, inside root (default default_root(urdf_path)).
+
+    package://name/rest resolves to the nearest ancestor of the URDF's directory named `name` (or holding a folder
+    `name`), else to the URDF's parent's parent; file:// and absolute paths are taken as they are; other paths are
+    relative to the URDF's directory. Raises RobotFileError (a ValueError) when the result lies outside root.
+    """
+    urdf = Path(urdf_path).resolve()
+    allowed = Path(root).resolve() if root is not None else default_root(urdf)
+    if filename.startswith("package://"):
+        pkg, _, rest = filename[len("package://") :].partition("/")
+        base = None
+        for a in urdf.parents:
+            if a.name == pkg:
+                base = a
+            elif (a / pkg).is_dir():
+                base = a / pkg
+            if base is not None:
+                break
+        candidate = (base if base is not None else urdf.parent.parent) / rest
+    elif filename.startswith("file://"):
+        candidate = Path(filename[len("file://") :])
+    else:
+        candidate = urdf.parent / filename
+    resolved = candidate.resolve()
+    if not resolved.is_relative_to(allowed):
+        raise _error("urdf_mesh_escape", urdf, filename=filename, resolved=str(resolved), root=str(allowed))
+    return resolved
+
+
+def _load_mesh(path: Path, scale: tuple[float, float, float], filename: str, urdf: Path) -> trimesh.Trimesh | None:
+    import trimesh
+
+    if not path.is_file():
+        raise _error("urdf_mesh_missing", urdf, filename=filename, resolved=str(path))
+    if path.suffix.lower() == ".dae":
+        try:
+            import collada  # noqa: F401  (trimesh reads DAE through pycollada)
+        except ImportError:
+            _log.warning("%s: skipping %s: DAE meshes need pycollada (pip install pycollada)", urdf, filename)
+            return None
+    try:
+        loaded = trimesh.load(str(path), force="mesh")
+    except Exception as e:  # trimesh raises many kinds for bad files
+        raise _error("urdf_mesh_bad", urdf, filename=filename, reason=str(e)) from None
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.vertices) == 0:
+        _log.warning("%s: mesh %s holds no triangles; skipped", urdf, filename)
+        return None
+    if scale != (1.0, 1.0, 1.0):
+        loaded.apply_scale(np.asarray(scale))
+    return loaded
+
+
+def urdf_visuals(path: str | Path, root: str | Path | None = None, collision: bool = False) -> list[UrdfVisual]:
+    """What to draw for the URDF at path (its <visual> elements, or <collision> ones), in file order.
+
+    Frame indices match load_urdf(path) whatever tip is chosen. Meshes (STL, OBJ, PLY; DAE when pycollada is
+    installed) load through trimesh and must resolve inside root (see resolve_mesh_path).
+    """
+    p, tree = _read(path)
+    out: list[UrdfVisual] = []
+    for lk in tree.model.links:
+        frame, T_link = tree.link_frame[lk.name]
+        for v in lk.collisions if collision else lk.visuals:
+            g = v.geom
+            geometry: trimesh.Trimesh | Primitive | None
+            if g.kind == "mesh":
+                geometry = _load_mesh(resolve_mesh_path(g.filename, p, root), g.scale, g.filename, p)
+            else:
+                geometry = Primitive(g.kind, g.size)
+            if geometry is not None:
+                out.append(UrdfVisual(frame + 1, T_link @ v.T, geometry, v.rgba, lk.name))
+    return out
+
+
+def find_urdf(directory: str | Path) -> Path:
+    """The URDF in a robot directory (a `urdf/` folder is searched first); RobotFileError if none or several."""
+    d = Path(directory)
+    for folder in (d / "urdf", d):
+        found = sorted(folder.glob("*.urdf")) if folder.is_dir() else []
+        if len(found) == 1:
+            return found[0]
+        if len(found) > 1:
+            raise _error("urdf_several", folder, names=[f.name for f in found])
+    raise _error("urdf_none_found", d)

@@ -1,0 +1,137 @@
+"""The robots a server offers: every robot, scene and URDF file under the paths it was given, loaded with errors kept.
+
+A file that fails to load stays in the list with its error, so the picker can show it. `poll()` reloads files whose
+modification time changed; a broken edit keeps the last good model beside the new error.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from app.robotfile import load_scene
+from app.robotfile.scene import Scene
+
+SUFFIXES = (".yaml", ".yml", ".urdf")
+
+
+@dataclass
+class Entry:
+    """One file in the library. scene is the last model that loaded (kept through a broken edit)."""
+
+    key: str
+    path: Path
+    scene: Scene | None = None
+    error: Exception | None = None
+    mtime: float = -1.0
+    version: int = 0
+
+    @property
+    def label(self) -> str:
+        return self.key
+
+
+@dataclass
+class Library:
+    """Robot files under `roots` (files or directories, searched recursively); thread-safe."""
+
+    roots: tuple[Path, ...]
+    entries: dict[str, Entry] = field(default_factory=dict)
+    _lock: threading.Lock = field(default_factory=threading.Lock)
+    _listeners: list[Callable[[Entry], None]] = field(default_factory=list)
+
+    @staticmethod
+    def from_paths(paths: Iterable[str | Path]) -> Library:
+        lib = Library(tuple(Path(p).resolve() for p in paths))
+        lib.scan()
+        return lib
+
+    def _files(self) -> list[Path]:
+        files: list[Path] = []
+        for root in self.roots:
+            if root.is_dir():
+                files += sorted(
+                    p for p in root.rglob("*") if p.suffix.lower() in SUFFIXES and not _is_sidecar(p) and p.is_file()
+                )
+            elif root.exists():
+                files.append(root)
+        return files
+
+    def _key(self, path: Path) -> str:
+        for root in self.roots:
+            if root.is_dir() and path.is_relative_to(root):
+                return path.relative_to(root).as_posix()
+        return path.name
+
+    def contains(self, path: Path) -> bool:
+        """True when path lies under one of the roots (the only files this server reads)."""
+        p = path.resolve()
+        return any(p == r or (r.is_dir() and p.is_relative_to(r)) for r in self.roots)
+
+    def scan(self) -> list[Entry]:
+        """Load new and changed files, drop deleted ones; returns the entries that changed."""
+        changed: list[Entry] = []
+        seen: set[str] = set()
+        for path in self._files():
+            key = self._key(path)
+            seen.add(key)
+            try:
+                mtime = path.stat().st_mtime_ns / 1e9
+            except OSError:
+                continue
+            with self._lock:
+                entry = self.entries.get(key)
+                if entry is None:
+                    entry = self.entries[key] = Entry(key, path)
+                elif entry.mtime == mtime:
+                    continue
+                entry.mtime = mtime
+            self._load(entry)
+            changed.append(entry)
+        with self._lock:
+            for key in [k for k in self.entries if k not in seen]:
+                del self.entries[key]
+        for entry in changed:
+            for fn in list(self._listeners):
+                fn(entry)
+        return changed
+
+    def _load(self, entry: Entry) -> None:
+        try:
+            scene = load_scene(entry.path)
+        except (ValueError, OSError) as e:
+            entry.error = e
+        else:
+            entry.scene, entry.error = scene, None
+        entry.version += 1
+
+    def on_change(self, fn: Callable[[Entry], None]) -> None:
+        """Call fn(entry) after an entry (re)loads."""
+        self._listeners.append(fn)
+
+    def keys(self) -> list[str]:
+        with self._lock:
+            return sorted(self.entries)
+
+    def get(self, key: str) -> Entry | None:
+        with self._lock:
+            return self.entries.get(key)
+
+    def default_key(self, preferred: tuple[str, ...] = ("scara.yaml",)) -> str | None:
+        """The robot selected when a browser opens: a preferred file if present, else the first that loads."""
+        keys = self.keys()
+        for p in preferred:
+            if p in keys and self.entries[p].scene is not None:
+                return p
+        for k in keys:
+            if self.entries[k].scene is not None:
+                return k
+        return keys[0] if keys else None
+
+
+def _is_sidecar(path: Path) -> bool:
+    """Files that accompany a URDF or hold programs, not robots: *.pendant.yaml, *.program.yaml."""
+    name = path.name.lower()
+    return name.endswith((".pendant.yaml", ".program.yaml", ".pendant.yml", ".program.yml"))

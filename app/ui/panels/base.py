@@ -1,0 +1,45 @@
+"""The panel interface and the checks every browser value goes through."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+from ..state import Snapshot
+
+if TYPE_CHECKING:
+    from ..session import Session
+
+
+class Panel:
+    """A folder of widgets in one tab. Subclasses build widgets in `build` and update them in `refresh`."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+        self.tr = session.tr
+        self.gui = session.client.gui
+
+    def build(self, snap: Snapshot) -> None:
+        """Create the widgets for this snapshot's scene."""
+
+    def refresh(self, snap: Snapshot) -> None:
+        """Bring the widgets to this snapshot (called on every change, coalesced)."""
+
+    def close(self) -> None:
+        """The tab is going away: stop any work of this panel."""
+
+
+def finite_in(value: Any, lo: float, hi: float) -> float | None:
+    """value as a float clamped into [lo, hi], or None when it is not a finite number (browser input is untrusted)."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return None
+    if not math.isfinite(v):
+        return None
+    return min(max(v, lo), hi)
+
+
+def option_key(label: Any, options: dict[str, str]) -> str | None:
+    """The stable key of a dropdown label, or None when the label is not one we offered (options: label -> key)."""
+    return options.get(label) if isinstance(label, str) else None

@@ -1,0 +1,73 @@
+"""The robot picker (every robot and scene file the server offers, broken ones with their error) and the language."""
+
+from __future__ import annotations
+
+import html
+
+import viser
+
+from ..i18n import LANGUAGE_NAMES
+from ..state import Snapshot
+from .base import Panel, option_key
+
+
+def error_text(tr, error: Exception) -> str:  # type: ignore[no-untyped-def]
+    """An error for display: a robot-file error translated from its code and parameters, else its own text."""
+    code = getattr(error, "code", None)
+    if code is not None and hasattr(error, "location"):
+        key = f"error.{code}"
+        msg = tr(key, **getattr(error, "params", {}))
+        if msg != key:
+            return f"{error.location}: {msg}"
+    return str(error)
+
+
+class PickerPanel(Panel):
+    def build(self, snap: Snapshot) -> None:
+        tr, gui, lib = self.tr, self.gui, self.session.server.library
+        self.options: dict[str, str] = {}
+        for key in lib.keys():
+            entry = lib.get(key)
+            label = key if entry is None or entry.scene is not None else tr("picker.broken", name=key)
+            self.options[label] = key
+        labels = list(self.options) or [tr("picker.none")]
+        current = next((lab for lab, k in self.options.items() if k == snap.key), labels[0])
+        self.folder = gui.add_folder(tr("picker.title"))
+        with self.folder:
+            self.dropdown = gui.add_dropdown(tr("picker.robot"), labels, initial_value=current,
+                                             hint=tr("picker.robot_hint"))
+            self.dropdown.on_update(self._on_pick)
+            self.error = gui.add_markdown("", visible=False)
+            lang_labels = list(LANGUAGE_NAMES.values())
+            self.lang_options = {name: code for code, name in LANGUAGE_NAMES.items()}
+            self.language = gui.add_dropdown(tr("picker.language"), lang_labels,
+                                             initial_value=LANGUAGE_NAMES[self.tr.lang])
+            self.language.on_update(self._on_language)
+
+    def _on_pick(self, event: viser.GuiEvent) -> None:
+        key = option_key(self.dropdown.value, self.options)
+        if key is None:  # not an option we offered: put the dropdown back
+            self.refresh(self.session.snapshot)
+            return
+        entry = self.session.server.library.get(key)
+        if entry is not None and key != self.session.snapshot.key:
+            self.session.server.select(self.session, entry)
+
+    def _on_language(self, event: viser.GuiEvent) -> None:
+        code = option_key(self.language.value, self.lang_options)
+        if code is None:
+            self.language.value = LANGUAGE_NAMES[self.tr.lang]
+            return
+        if code != self.tr.lang:
+            self.session.set_language(code)
+
+    def refresh(self, snap: Snapshot) -> None:
+        current = next((lab for lab, k in self.options.items() if k == snap.key), None)
+        if current is not None and self.dropdown.value != current:
+            self.dropdown.value = current
+        if snap.error is not None:
+            self.error.content = "**" + html.escape(self.tr("picker.error")) + "**\n\n```\n" + error_text(
+                self.tr, snap.error).replace("```", "'''") + "\n```"
+            self.error.visible = True
+        else:
+            self.error.visible = False

@@ -1,0 +1,171 @@
+"""The teach panel: one slider per joint in the file's units, ± step buttons, Home / Zero / Random / named poses.
+
+The toolbox's teach(): sliders bounded by qlim; a joint within 5% of its range from a limit is flagged.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import viser
+
+from app.kinematics import Robot
+
+from ..state import Snapshot
+from .base import Panel, finite_in, option_key
+
+STEPS = ("0.1", "1", "10")
+NEAR_LIMIT = 0.05  # fraction of a joint's range that counts as "near its limit"
+CONTINUOUS_SPAN = np.pi  # sliders of a continuous joint show ±180°
+
+
+def slider_range(robot: Robot) -> np.ndarray:
+    """(n, 2) slider bounds in file units: qlim, with continuous joints shown as ±180°."""
+    lim = np.array(robot.qlim, dtype=np.float64)
+    lim = np.where(np.isfinite(lim), lim, np.array([-CONTINUOUS_SPAN, CONTINUOUS_SPAN]))
+    return robot.to_file_units(lim.T).T
+
+
+def near_limits(robot: Robot, q: np.ndarray) -> list[str]:
+    """Names of the joints within NEAR_LIMIT of their range from a (finite) limit."""
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    span = hi - lo
+    finite = np.isfinite(span)
+    near = finite & ((q - lo <= NEAR_LIMIT * np.where(finite, span, 0)) | (hi - q <= NEAR_LIMIT * np.where(finite, span, 0)))
+    return [robot.joint_names[i] for i in np.flatnonzero(near)]
+
+
+@dataclass
+class RobotSliders:
+    robot: Robot
+    sliders: list[viser.GuiSliderHandle]
+    steps: list[viser.GuiButtonGroupHandle]
+    limits: viser.GuiMarkdownHandle
+
+
+class TeachPanel(Panel):
+    def build(self, snap: Snapshot) -> None:
+        self.groups: list[RobotSliders] = []
+        if snap.scene is None:
+            return
+        tr, gui = self.tr, self.gui
+        self.rng = np.random.default_rng()
+        self.folder = gui.add_folder(tr("teach.title"))
+        with self.folder:
+            self.step = gui.add_dropdown(tr("teach.step"), STEPS, initial_value="1", hint=tr("teach.step_hint"))
+            self.step.on_update(self._on_step_choice)
+            several = len(snap.scene.robots) > 1
+            for i, sr in enumerate(snap.scene.robots):
+                if several:
+                    with gui.add_folder(sr.name):
+                        self.groups.append(self._robot_group(i, sr.robot, snap.q[i]))
+                else:
+                    self.groups.append(self._robot_group(i, sr.robot, snap.q[i]))
+            buttons = gui.add_button_group(tr("teach.pose"), [tr("teach.home"), tr("teach.zero"), tr("teach.random")])
+            self.pose_buttons = {tr("teach.home"): "home", tr("teach.zero"): "zero", tr("teach.random"): "random"}
+            buttons.on_click(self._on_pose_button)
+            names = sorted({name for sr in snap.scene.robots for name, _ in sr.robot.poses})
+            self.named: viser.GuiDropdownHandle | None = None
+            if names:
+                self.named_options = {n: n for n in names}
+                self.named = gui.add_dropdown(tr("teach.named"), names, initial_value=names[0])
+                gui.add_button(tr("teach.go")).on_click(self._on_named)
+
+    def _robot_group(self, i: int, robot: Robot, q: np.ndarray) -> RobotSliders:
+        tr, gui = self.tr, self.gui
+        rng = slider_range(robot)
+        qf = robot.to_file_units(q)
+        sliders, steps = [], []
+        for j, joint in enumerate(robot.active_joints):
+            unit = robot.units.angle if joint.is_revolute else robot.units.length
+            unit = "°" if unit == "deg" else unit
+            kind = tr("teach.revolute") if joint.is_revolute else tr("teach.prismatic")
+            lo, hi = float(rng[j, 0]), float(rng[j, 1])
+            step = 0.1 if joint.is_revolute or robot.units.length != "m" else 0.001
+            s = gui.add_slider(
+                f"{joint.name} ({kind}, {unit})", min=lo, max=hi, step=step,
+                initial_value=float(np.clip(qf[j], lo, hi)), hint=tr("teach.slider_hint", lo=f"{lo:g}", hi=f"{hi:g}"),
+            )
+            s.on_update(lambda ev, i=i, j=j: self._on_slider(i, j))
+            b = gui.add_button_group(" ", ["−", "+"])
+            b.on_click(lambda ev, i=i, j=j: self._on_step(i, j, ev))
+            sliders.append(s)
+            steps.append(b)
+        limits = gui.add_markdown("", visible=False)
+        return RobotSliders(robot, sliders, steps, limits)
+
+    # --- browser events (untrusted values) ------------------------------------------------------------------------
+    def _current(self, i: int) -> np.ndarray:
+        return np.array(self.session.snapshot.q[i]) if i < len(self.session.snapshot.q) else np.zeros(0)
+
+    def _on_slider(self, i: int, j: int) -> None:
+        g = self.groups[i]
+        s = g.sliders[j]
+        v = finite_in(s.value, s.min, s.max)
+        q = self.session.state.snapshot().q[i].copy()
+        if v is None:  # NaN, inf or not a number: refuse, put the slider back
+            s.value = float(g.robot.to_file_units(q)[j])
+            return
+        if v != s.value:
+            s.value = v  # clamped into the limits; this re-enters with the clamped value
+            return
+        v_si = v * float(g.robot.q_scale[j])
+        if abs(v_si - q[j]) <= 1e-12:  # our own refresh echoing back
+            return
+        q[j] = v_si
+        self.session.set_q(i, q)
+
+    def _on_step(self, i: int, j: int, event: viser.GuiEvent) -> None:
+        value = event.target.value
+        if value not in ("−", "+"):
+            return
+        step = float(self.step.value) if self.step.value in STEPS else 1.0
+        g = self.groups[i]
+        q = self.session.state.snapshot().q[i].copy()
+        q[j] += (step if value == "+" else -step) * g.robot.q_scale[j]
+        self.session.set_q(i, np.clip(q, g.robot.qlim[:, 0], g.robot.qlim[:, 1]))
+
+    def _on_step_choice(self, event: viser.GuiEvent) -> None:
+        if self.step.value not in STEPS:
+            self.step.value = "1"
+
+    def _on_pose_button(self, event: viser.GuiEvent) -> None:
+        which = option_key(event.target.value, self.pose_buttons)
+        if which is None:
+            return
+        qs = []
+        for g in self.groups:
+            r = g.robot
+            if which == "random":
+                lim = np.where(np.isfinite(r.qlim), r.qlim, np.array([-np.pi, np.pi]))
+                qs.append(self.rng.uniform(lim[:, 0], lim[:, 1]))
+            else:
+                qs.append(np.array(r.pose(which)))
+        self.session.set_all(qs)
+
+    def _on_named(self, event: viser.GuiEvent) -> None:
+        if self.named is None:
+            return
+        name = option_key(self.named.value, self.named_options)
+        if name is None:
+            return
+        snap = self.session.state.snapshot()
+        qs = []
+        for g, q in zip(self.groups, snap.q):
+            poses = dict(g.robot.poses)
+            qs.append(np.array(poses[name]) if name in poses else q)
+        self.session.set_all(qs)
+
+    # --- refresh --------------------------------------------------------------------------------------------------
+    def refresh(self, snap: Snapshot) -> None:
+        for g, q in zip(self.groups, snap.q):
+            qf = g.robot.to_file_units(q)
+            for s, v in zip(g.sliders, qf):
+                v = float(np.clip(v, s.min, s.max))
+                if abs(s.value - v) > 1e-9:
+                    s.value = v
+            near = near_limits(g.robot, q)
+            g.limits.visible = bool(near)
+            if near:
+                g.limits.content = "⚠ " + self.tr("teach.near_limit", joints=", ".join(near))

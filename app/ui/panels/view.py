@@ -1,0 +1,29 @@
+"""View toggles: joint frames, world frame, grid, tool frame, and the DH-frames view (both conventions)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import viser
+
+from ..scene import Toggles
+from ..state import Snapshot
+from .base import Panel
+
+FIELDS = ("joint_frames", "world_frame", "grid", "tool_frame", "dh_frames")
+
+
+class ViewPanel(Panel):
+    def build(self, snap: Snapshot) -> None:
+        gui, tr = self.gui, self.tr
+        self.boxes: dict[str, viser.GuiCheckboxHandle] = {}
+        with gui.add_folder(tr("view.title"), expand_by_default=False):
+            for name in FIELDS:
+                box = gui.add_checkbox(tr(f"view.{name}"), getattr(self.session.toggles, name),
+                                       hint=tr(f"view.{name}_hint"))
+                box.on_update(self._changed)
+                self.boxes[name] = box
+
+    def _changed(self, event: viser.GuiEvent) -> None:
+        values = {k: b.value is True for k, b in self.boxes.items()}  # anything but a real True is off
+        self.session.set_toggles(dataclasses.replace(self.session.toggles, **values))

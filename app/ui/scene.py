@@ -1,0 +1,188 @@
+"""Drawing a scene (robots, static bodies, frames) into one viser SceneApi, and moving it to new joint values.
+
+Each robot gets one scene node per link frame (placed at fk_frames every update) with its meshes as children, so an
+update sends only poses. All poses come from app.kinematics; nothing here computes kinematics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import viser
+
+from app.geometry import link_radius, merged_by_frame, robot_size, robot_visuals
+from app.kinematics import Robot, convert, fk_frames
+from app.kinematics.transforms import matrix_to_quat
+from app.robotfile.scene import Scene
+
+from .i18n import Translator
+
+# Distinct, colour-blind-friendly robot colours (Okabe-Ito), used when a file names none.
+PALETTE: tuple[tuple[float, float, float], ...] = (
+    (0.0, 0.45, 0.70),
+    (0.90, 0.62, 0.0),
+    (0.0, 0.62, 0.45),
+    (0.80, 0.47, 0.65),
+    (0.34, 0.71, 0.91),
+    (0.84, 0.37, 0.0),
+)
+JOINT_GREY = (0.25, 0.25, 0.28)
+
+
+def _rgb(c: tuple[float, float, float]) -> tuple[int, int, int]:
+    r, g, b = (int(round(255 * max(0.0, min(1.0, x)))) for x in c)
+    return (r, g, b)
+
+
+def _darker(c: tuple[float, float, float], k: float = 0.6) -> tuple[float, float, float]:
+    return (c[0] * k, c[1] * k, c[2] * k)
+
+
+@dataclass
+class Toggles:
+    """What the view shows (per tab)."""
+
+    joint_frames: bool = False
+    world_frame: bool = True
+    grid: bool = True
+    tool_frame: bool = True
+    dh_frames: bool = False
+
+
+@dataclass
+class RobotNodes:
+    robot: Robot
+    frames: list[viser.FrameHandle]
+    tool: viser.FrameHandle
+    labels: list[viser.LabelHandle]
+    dh_other: Robot | None = None
+    dh_frames: list[viser.FrameHandle] = field(default_factory=list)
+    dh_labels: list[viser.LabelHandle] = field(default_factory=list)
+
+
+def _pose(handle: viser.FrameHandle | viser.LabelHandle, T: np.ndarray) -> None:
+    handle.position = T[:3, 3]
+    handle.wxyz = matrix_to_quat(T)
+
+
+def dh_label(robot: Robot, i: int, tr: Translator) -> str:
+    """θ, d, a, α of row i in the robot's file units (display only)."""
+    assert robot.dh is not None
+    row = robot.dh.rows[i]
+    L, A = robot.units.length_scale, robot.units.angle_scale
+    lu, au = robot.units.length, "°" if robot.units.angle == "deg" else " rad"
+    var = "θ" if row.kind == "revolute" else "d"
+    theta = f"q{i + 1}" if var == "θ" else f"{row.theta / A:g}{au}"
+    d = f"q{i + 1}" if var == "d" else f"{row.d / L:g} {lu}"
+    return f"{row.name}: θ={theta} d={d} a={row.a / L:g} {lu} α={row.alpha / A:g}{au}"
+
+
+class SceneView:
+    """The drawn scene of one tab. Call `update(qs)` with one q per robot; `set_toggles` to show/hide helpers."""
+
+    def __init__(self, api: viser.SceneApi, scene: Scene, tr: Translator, toggles: Toggles, root: str = "/pendant"):
+        self.api = api
+        self.root = root
+        self.scene = scene
+        self.tr = tr
+        self.toggles = toggles
+        self.robots: list[RobotNodes] = []
+        size = max((robot_size(r.robot) for r in scene.robots), default=1.0)
+        self.size = size
+        up = np.asarray(scene.up, dtype=float)
+        api.set_up_direction((float(up[0]), float(up[1]), float(up[2])))
+        self.world = api.add_frame(f"{root}/world", axes_length=0.15 * size, axes_radius=0.006 * size)
+        self.grid = api.add_grid(
+            f"{root}/grid", width=4 * size, height=4 * size, cell_size=_nice(size / 10), section_size=_nice(size / 2)
+        )
+        for k, body in enumerate(scene.bodies):
+            api.add_box(
+                f"{root}/bodies/{k}",
+                color=_rgb(body.color),
+                dimensions=tuple(float(x) for x in body.size),
+                opacity=float(body.opacity) if body.opacity < 1 else None,
+                position=body.T[:3, 3],
+                wxyz=matrix_to_quat(body.T),
+            )
+        for i, sr in enumerate(scene.robots):
+            self.robots.append(self._add_robot(i, sr.robot, sr.robot.color or PALETTE[i % len(PALETTE)]))
+        self.set_toggles(toggles)
+
+    def _add_robot(self, i: int, robot: Robot, color: tuple[float, float, float]) -> RobotNodes:
+        api, base = self.api, f"{self.root}/r{i}"
+        r = link_radius(robot)
+        nj = len(robot.joints)
+        frames = [
+            api.add_frame(f"{base}/f{k}", show_axes=False, axes_length=6 * r, axes_radius=0.3 * r)
+            for k in range(nj + 1)
+        ]
+        tool = api.add_frame(f"{base}/f{nj + 1}", show_axes=True, axes_length=6 * r, axes_radius=0.3 * r)
+        colors = {"base": JOINT_GREY, "joint": _darker(color), "rail": JOINT_GREY, "slider": _darker(color),
+                  "link": color, "tool": JOINT_GREY}
+        for (frame, role), mesh in merged_by_frame(robot_visuals(robot)).items():
+            api.add_mesh_simple(
+                f"{base}/f{frame}/{role}",
+                vertices=np.asarray(mesh.vertices, dtype=np.float32),
+                faces=np.asarray(mesh.faces, dtype=np.uint32),
+                color=_rgb(colors[role]),
+                flat_shading=False,
+            )
+        names = [j.name for j in robot.joints]
+        labels = [api.add_label(f"{base}/f{k + 1}/label", names[k], visible=False) for k in range(nj)]
+        nodes = RobotNodes(robot, frames, tool, labels)
+        if robot.dh is not None:
+            other_conv = "modified" if robot.dh.convention == "standard" else "standard"
+            nodes.dh_other = convert(robot, other_conv)
+            for k in range(nj + 2):
+                nodes.dh_frames.append(
+                    api.add_frame(f"{base}/dh/{k}", show_axes=True, axes_length=4 * r, axes_radius=0.15 * r,
+                                  visible=False, origin_color=(255, 0, 255))
+                )
+            for k in range(nj):
+                nodes.dh_labels.append(
+                    api.add_label(f"{base}/f{k + 1}/dh", dh_label(robot, k, self.tr), visible=False,
+                                  anchor="bottom-left")
+                )
+        return nodes
+
+    def set_toggles(self, toggles: Toggles) -> None:
+        self.toggles = toggles
+        self.world.visible = toggles.world_frame
+        self.grid.visible = toggles.grid
+        for n in self.robots:
+            for f in n.frames[1:]:
+                f.show_axes = toggles.joint_frames or toggles.dh_frames
+            for lab in n.labels:
+                lab.visible = toggles.joint_frames and not toggles.dh_frames
+            n.tool.show_axes = toggles.tool_frame
+            for f in n.dh_frames:
+                f.visible = toggles.dh_frames
+            for lab in n.dh_labels:
+                lab.visible = toggles.dh_frames
+
+    def update(self, qs: tuple[np.ndarray, ...]) -> None:
+        """Move every robot to its q (n,) [rad | m]."""
+        for n, q in zip(self.robots, qs):
+            F = fk_frames(n.robot, q)
+            for handle, T in zip(n.frames, F[:-1]):
+                _pose(handle, T)
+            _pose(n.tool, F[-1])
+            if n.dh_other is not None and self.toggles.dh_frames:
+                for handle, T in zip(n.dh_frames, fk_frames(n.dh_other, q)):
+                    _pose(handle, T)
+
+    def tool_pose(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """(position (3,), wxyz (4,)) of robot i's drawn tool frame, as last sent."""
+        return np.asarray(self.robots[i].tool.position), np.asarray(self.robots[i].tool.wxyz)
+
+    def remove(self) -> None:
+        """Remove everything this view added."""
+        self.api.reset()
+
+
+def _nice(x: float) -> float:
+    """A round grid spacing near x: 1, 2 or 5 times a power of ten."""
+    e = np.floor(np.log10(max(x, 1e-6)))
+    m = x / 10**e
+    return float((1 if m < 1.5 else 2 if m < 3.5 else 5) * 10**e)

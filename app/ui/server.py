@@ -1,0 +1,150 @@
+"""The pendant server: a viser server, the robot library, and one Session per browser tab.
+
+Private mode (default): every tab has its own RobotState. Shared mode: one RobotState for all tabs (a classroom demo);
+each tab still builds its own GUI and scene handles from it.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from collections.abc import Iterable
+from pathlib import Path
+
+import viser
+from viser import _messages
+
+from .i18n import DEFAULT_LANGUAGE, check_language
+from .library import Entry, Library
+from .session import Session
+from .state import RobotState
+
+# How often robot files are checked for edits [s]: an edit shows in the browser well within a second.
+POLL_INTERVAL = 0.25
+
+
+def default_robot_paths() -> list[Path]:
+    """$PENDANT_ROBOTS, else ./robots, else the robots/ folder beside the installed package."""
+    env = os.environ.get("PENDANT_ROBOTS")
+    if env:
+        return [Path(p) for p in env.split(os.pathsep) if p]
+    here = Path.cwd() / "robots"
+    if here.is_dir():
+        return [here]
+    return [Path(__file__).resolve().parents[2] / "robots"]
+
+
+class PendantServer:
+    """Serve robot files to browsers. `port=0` picks a free port (read it from `.port`)."""
+
+    def __init__(
+        self,
+        paths: Iterable[str | Path] | None = None,
+        host: str = "127.0.0.1",
+        port: int = 8080,
+        shared: bool = False,
+        lang: str = DEFAULT_LANGUAGE,
+        watch: bool = True,
+        default: str | None = None,
+    ) -> None:
+        self.lang = check_language(lang)
+        self.shared = shared
+        self.library = Library.from_paths(paths if paths is not None else default_robot_paths())
+        self.default_key = default if default is not None else self.library.default_key()
+        self.viser = viser.ViserServer(host=host, port=port, verbose=False)
+        self._disable_share_tunnel()
+        self.viser.gui.configure_theme(show_share_button=False, control_width="medium", brand_color=(0, 114, 178))
+        self.viser.gui.set_panel_label("Pendant")
+        self.host = host
+        self.port = self.viser.get_port()
+        self.sessions: dict[int, Session] = {}
+        self._sessions_lock = threading.Lock()
+        self.shared_state = RobotState() if shared else None
+        if self.shared_state is not None:
+            self._load_default(self.shared_state)
+        self.library.on_change(self._on_file_changed)
+        self.viser.on_client_connect(self._on_connect)
+        self.viser.on_client_disconnect(self._on_disconnect)
+        self._stop = threading.Event()
+        self._watcher: threading.Thread | None = None
+        if watch:
+            self._watcher = threading.Thread(target=self._watch, name="pendant-watch", daemon=True)
+            self._watcher.start()
+
+    @property
+    def url(self) -> str:
+        host = "localhost" if self.host in ("0.0.0.0", "::") else self.host
+        return f"http://{host}:{self.port}"
+
+    def _disable_share_tunnel(self) -> None:
+        """viser opens a public tunnel on any client's request, even with the button hidden: refuse it here."""
+        ws = self.viser._websock_server
+        ws.unregister_handler(_messages.ShareUrlRequest)
+        ws.register_handler(_messages.ShareUrlRequest, lambda client_id, msg: None)
+        self.viser.request_share_url = lambda *a, **k: None  # type: ignore[method-assign]
+
+    # --- clients ----------------------------------------------------------------------------------------------
+    def _load_default(self, state: RobotState) -> None:
+        entry = self.library.get(self.default_key) if self.default_key else None
+        if entry is not None:
+            state.load(entry)
+
+    def _on_connect(self, client: viser.ClientHandle) -> None:
+        state = self.shared_state
+        if state is None:
+            state = RobotState()
+            self._load_default(state)
+        session = Session(self, client, state, self.lang)
+        with self._sessions_lock:
+            self.sessions[client.client_id] = session
+
+    def _on_disconnect(self, client: viser.ClientHandle) -> None:
+        with self._sessions_lock:
+            session = self.sessions.pop(client.client_id, None)
+        if session is not None:
+            session.close()
+
+    def session(self, client_id: int) -> Session | None:
+        with self._sessions_lock:
+            return self.sessions.get(client_id)
+
+    def states(self) -> list[RobotState]:
+        if self.shared_state is not None:
+            return [self.shared_state]
+        with self._sessions_lock:
+            return list({id(s.state): s.state for s in self.sessions.values()}.values())
+
+    def select(self, session: Session, entry: Entry) -> None:
+        """Show another file in this tab (in shared mode: in every tab)."""
+        if session.read_only:
+            session.render()
+            return
+        session.state.load(entry, origin=session)
+
+    # --- file watching --------------------------------------------------------------------------------------------
+    def _on_file_changed(self, entry: Entry) -> None:
+        for state in self.states():
+            if state.snapshot().key != entry.key:
+                continue
+            if entry.error is None:
+                state.load(entry, keep_q=True)
+            else:
+                state.set_error(entry.error)
+
+    def _watch(self) -> None:
+        while not self._stop.wait(POLL_INTERVAL):
+            try:
+                self.library.scan()
+            except Exception as e:  # a watcher that dies silently would stop all reloads
+                print(f"pendant: file watcher: {e}")
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._watcher is not None:
+            self._watcher.join(timeout=2)
+        with self._sessions_lock:
+            sessions = list(self.sessions.values())
+            self.sessions.clear()
+        for s in sessions:
+            s.close()
+        self.viser.stop()

@@ -1,0 +1,147 @@
+"""One browser tab: its GUI (client.gui), its scene (client.scene), its language, bound to a RobotState.
+
+The tab never computes kinematics; panels read snapshots and call app.kinematics. Nothing private goes on
+server.gui/server.scene (viser sends those to every browser).
+
+Updates are coalesced: a state change marks the tab dirty; whoever finds it idle renders the newest snapshot, and any
+changes that arrive meanwhile are rendered once more afterwards, so the scene is at most one update behind.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+import numpy as np
+import viser
+
+from .i18n import Translator
+from .panels import PANELS, Panel
+from .scene import SceneView, Toggles
+from .state import RobotState, Snapshot
+
+if TYPE_CHECKING:
+    from .server import PendantServer
+
+
+class Session:
+    """The GUI and scene of one client."""
+
+    def __init__(self, server: PendantServer, client: viser.ClientHandle, state: RobotState, lang: str) -> None:
+        self.server = server
+        self.client = client
+        self.state = state
+        self.tr = Translator(lang)
+        self.toggles = Toggles()
+        self.view: SceneView | None = None
+        self.panels: list[Panel] = []
+        self.read_only = False
+        self._lock = threading.RLock()
+        self._pending = threading.Lock()
+        self._rendering = False
+        self._dirty = False
+        self._built_scene_version = -1
+        self._closed = False
+        self.snapshot: Snapshot = state.snapshot()
+        self._listener: Callable[[Snapshot], None] = self._on_state
+        state.subscribe(self._listener)
+        self.rebuild()
+
+    # --- building ---------------------------------------------------------------------------------------------
+    def rebuild(self) -> None:
+        """Build (or rebuild, after a language switch or another robot) the whole GUI and scene from the state."""
+        with self._lock:
+            if self._closed:
+                return
+            snap = self.state.snapshot()
+            self.snapshot = snap
+            gui = self.client.gui
+            with self.client.atomic():
+                gui.reset()
+                self.client.scene.reset()
+                self.view = None
+                if snap.scene is not None:
+                    self.view = SceneView(self.client.scene, snap.scene, self.tr, self.toggles)
+                self.panels = [cls(self) for cls in PANELS]
+                for p in self.panels:
+                    p.build(snap)
+                self._built_scene_version = snap.scene_version
+                self._draw(snap)
+            self.client.flush()
+
+    def set_language(self, lang: str) -> None:
+        """Switch this tab's language; the robot state is untouched."""
+        self.tr = Translator(lang)
+        self.rebuild()
+
+    def set_toggles(self, toggles: Toggles) -> None:
+        with self._lock:
+            self.toggles = toggles
+            if self.view is not None:
+                self.view.set_toggles(toggles)
+                self.view.update(self.snapshot.q)
+
+    # --- driving the state --------------------------------------------------------------------------------------
+    def set_q(self, robot: int, q: np.ndarray) -> None:
+        """Set robot `robot`'s q (n,) [rad | m] on behalf of this tab (ignored for read-only watchers)."""
+        if self.read_only:
+            self.render()  # put the sliders back
+            return
+        self.state.set_q(robot, q, origin=self)
+
+    def set_all(self, qs: list[np.ndarray]) -> None:
+        if self.read_only:
+            self.render()
+            return
+        self.state.set_all(qs, origin=self)
+
+    # --- rendering ------------------------------------------------------------------------------------------------
+    def _on_state(self, snap: Snapshot) -> None:
+        self.render()
+
+    def render(self) -> None:
+        """Bring scene and panels to the newest state (coalescing concurrent requests)."""
+        with self._pending:
+            if self._rendering:
+                self._dirty = True
+                return
+            self._rendering = True
+        try:
+            while True:
+                snap = self.state.snapshot()
+                if snap.scene_version != self._built_scene_version:
+                    self.rebuild()
+                else:
+                    with self._lock:
+                        if self._closed:
+                            return
+                        self.snapshot = snap
+                        with self.client.atomic():
+                            self._draw(snap)
+                        self.client.flush()
+                with self._pending:
+                    if not self._dirty:
+                        self._rendering = False
+                        return
+                    self._dirty = False
+        except BaseException:
+            with self._pending:
+                self._rendering = False
+            raise
+
+    def _draw(self, snap: Snapshot) -> None:
+        if self.view is not None and snap.scene is not None:
+            self.view.update(snap.q)
+        for p in self.panels:
+            p.refresh(snap)
+
+    def close(self) -> None:
+        """The client left: stop listening and drop every handle."""
+        with self._lock:
+            self._closed = True
+            self.state.unsubscribe(self._listener)
+            for p in self.panels:
+                p.close()
+            self.panels = []
+            self.view = None

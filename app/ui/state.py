@@ -1,0 +1,133 @@
+"""Robot state that one browser tab (or, with --shared, every tab) drives: which file, and each robot's q.
+
+State is separate from the GUI: a tab builds its own widgets and scene handles and subscribes here. viser runs plain
+callbacks on a thread pool, so every read and write goes through one lock, and listeners receive immutable snapshots.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.robotfile.scene import Scene
+
+from .library import Entry
+
+
+@dataclass(frozen=True, eq=False)
+class Snapshot:
+    """A consistent view of the state: the entry's scene and one q (n,) [rad | m] per robot; version grows on every
+    change, scene_version when the model itself changed (another file or a reload)."""
+
+    key: str | None
+    scene: Scene | None
+    error: Exception | None
+    q: tuple[np.ndarray, ...]
+    version: int
+    scene_version: int
+    origin: object = None  # who made the change (a session), so it can skip echoing its own slider values
+
+
+Listener = Callable[[Snapshot], None]
+
+
+class RobotState:
+    """The mutable state behind one or more tabs."""
+
+    def __init__(self) -> None:
+        self._lock = threading.RLock()
+        self._key: str | None = None
+        self._scene: Scene | None = None
+        self._error: Exception | None = None
+        self._q: list[np.ndarray] = []
+        self._version = 0
+        self._scene_version = 0
+        self._listeners: list[Listener] = []
+
+    # --- reading ------------------------------------------------------------------------------------------------
+    def snapshot(self, origin: object = None) -> Snapshot:
+        with self._lock:
+            return Snapshot(
+                self._key,
+                self._scene,
+                self._error,
+                tuple(q.copy() for q in self._q),
+                self._version,
+                self._scene_version,
+                origin,
+            )
+
+    # --- writing ------------------------------------------------------------------------------------------------
+    def load(self, entry: Entry, keep_q: bool = False, origin: object = None) -> None:
+        """Show `entry`'s scene. keep_q keeps each robot's q where the reloaded robot has the same joint count and q
+        is still inside its limits (a student's edit of a DH table should not throw the pose away)."""
+        with self._lock:
+            old = self._q
+            scene = entry.scene
+            self._key, self._scene, self._error = entry.key, scene, entry.error
+            if scene is not None:
+                qs = []
+                for i, r in enumerate(scene.robots):
+                    if keep_q and i < len(old) and old[i].shape == (r.robot.n,) and r.robot.within_limits(old[i]):
+                        qs.append(old[i].copy())
+                    else:
+                        qs.append(np.array(r.q, dtype=np.float64))
+                self._q = qs
+            self._version += 1
+            self._scene_version += 1
+        self._notify(origin)
+
+    def set_error(self, error: Exception | None, origin: object = None) -> None:
+        """Show (or clear) an error beside the current model, which stays."""
+        with self._lock:
+            self._error = error
+            self._version += 1
+        self._notify(origin)
+
+    def set_q(self, robot: int, q: np.ndarray, origin: object = None) -> None:
+        """Set robot `robot`'s q (n,) [rad | m]; q is clipped into the limits (callers validate what browsers send)."""
+        with self._lock:
+            if self._scene is None or not 0 <= robot < len(self._q):
+                return
+            model = self._scene.robots[robot].robot
+            qa = np.asarray(q, dtype=np.float64)
+            if qa.shape != (model.n,) or not np.all(np.isfinite(qa)):
+                raise ValueError(f"{model.name}: q must be {model.n} finite values")
+            self._q[robot] = np.clip(qa, model.qlim[:, 0], model.qlim[:, 1])
+            self._version += 1
+        self._notify(origin)
+
+    def set_all(self, qs: list[np.ndarray], origin: object = None) -> None:
+        """Set every robot's q at once (one notification; used by playback and scripts)."""
+        with self._lock:
+            if self._scene is None or len(qs) != len(self._q):
+                return
+            for i, (r, q) in enumerate(zip(self._scene.robots, qs)):
+                self._q[i] = np.clip(np.asarray(q, dtype=np.float64), r.robot.qlim[:, 0], r.robot.qlim[:, 1])
+            self._version += 1
+        self._notify(origin)
+
+    # --- listeners ----------------------------------------------------------------------------------------------
+    def subscribe(self, fn: Listener) -> None:
+        with self._lock:
+            self._listeners.append(fn)
+
+    def unsubscribe(self, fn: Listener) -> None:
+        with self._lock:
+            if fn in self._listeners:
+                self._listeners.remove(fn)
+
+    @property
+    def listener_count(self) -> int:
+        with self._lock:
+            return len(self._listeners)
+
+    def _notify(self, origin: object) -> None:
+        snap = self.snapshot(origin)
+        with self._lock:
+            listeners = list(self._listeners)
+        for fn in listeners:
+            fn(snap)

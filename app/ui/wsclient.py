@@ -1,0 +1,131 @@
+"""A minimal viser wire-protocol client, for server tests and load benchmarks (no browser).
+
+It speaks what a browser speaks: the `viser-v<version>` subprotocol, a ViewerCameraMessage to register as a client,
+GuiUpdateMessage to change a widget. Server frames are decoded (8-byte raw length, 8-byte compressed length, zstd
+msgpack with a "messages" list); the latest position of every scene node and every GUI component is kept.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+import msgspec
+import viser
+import websockets
+import zstandard
+
+
+class WireClient:
+    """Connect to ws://host:port in a background thread; read `positions`, `gui`, wait with `wait_for`."""
+
+    def __init__(self, port: int, host: str = "127.0.0.1") -> None:
+        self.url = f"ws://{host}:{port}"
+        self.positions: dict[str, tuple[float, ...]] = {}
+        self.position_times: dict[str, float] = {}
+        self.gui: dict[str, dict[str, Any]] = {}  # uuid -> latest props (label, value, ...)
+        self.types: dict[str, int] = {}
+        self.errors: list[BaseException] = []
+        self._cond = threading.Condition()
+        self._loop = asyncio.new_event_loop()
+        self._ws: Any = None
+        self._ready = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True, name="wire-client")
+        self._thread.start()
+        if not self._ready.wait(10):
+            raise TimeoutError(f"could not connect to {self.url}")
+        if self.errors:
+            raise self.errors[0]
+
+    # --- sending ----------------------------------------------------------------------------------------------
+    def send(self, message: dict[str, Any]) -> None:
+        data = msgspec.msgpack.encode(message)
+        asyncio.run_coroutine_threadsafe(self._ws.send(data), self._loop).result(5)
+
+    def set_gui(self, uuid: str, value: Any) -> None:
+        """What a browser sends when a widget changes."""
+        self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})
+
+    def click(self, uuid: str, value: Any = None) -> None:
+        """A button (or button-group option) press."""
+        self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value if value is not None else True}})
+
+    # --- reading ----------------------------------------------------------------------------------------------
+    def find_gui(self, label_prefix: str) -> str:
+        """uuid of the first GUI component whose label starts with label_prefix."""
+        with self._cond:
+            for uuid, props in self.gui.items():
+                label = props.get("label")
+                if isinstance(label, str) and label.startswith(label_prefix):
+                    return uuid
+        raise KeyError(label_prefix)
+
+    def wait_for(self, predicate: Callable[[], bool], timeout: float = 10.0) -> bool:
+        deadline = time.monotonic() + timeout
+        with self._cond:
+            while not predicate():
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._cond.wait(left)
+        return True
+
+    def close(self) -> None:
+        """Close the connection (as a browser tab closing); does not wait long for the server's goodbye."""
+        if self._ws is not None and self._thread.is_alive():
+            # the loop ends with the connection, so wait for the thread rather than for the coroutine's result
+            asyncio.run_coroutine_threadsafe(self._ws.close(), self._loop)
+        self._thread.join(3)
+
+    # --- the connection -------------------------------------------------------------------------------------------
+    def _run(self) -> None:
+        asyncio.set_event_loop(self._loop)
+        try:
+            self._loop.run_until_complete(self._main())
+        except BaseException as e:  # recorded for the test to see
+            self.errors.append(e)
+            self._ready.set()
+
+    async def _main(self) -> None:
+        proto = websockets.Subprotocol(f"viser-v{viser.__version__}")
+        async with websockets.connect(self.url, subprotocols=[proto], max_size=None, compression=None,
+                                      close_timeout=1) as ws:
+            self._ws = ws
+            await ws.send(msgspec.msgpack.encode({
+                "type": "ViewerCameraMessage", "wxyz": (1.0, 0.0, 0.0, 0.0), "position": (3.0, 3.0, 3.0),
+                "fov": 1.0, "near": 0.01, "far": 100.0, "image_height": 480, "image_width": 640,
+                "look_at": (0.0, 0.0, 0.0), "up_direction": (0.0, 0.0, 1.0),
+            }))
+            self._ready.set()
+            dctx = zstandard.ZstdDecompressor()
+            try:
+                async for raw in ws:
+                    if isinstance(raw, bytes):
+                        self._handle(raw, dctx)
+            except websockets.ConnectionClosed:
+                pass
+
+    def _handle(self, raw: bytes, dctx: zstandard.ZstdDecompressor) -> None:
+        n_raw = int.from_bytes(raw[0:8], "little")
+        n_comp = int.from_bytes(raw[8:16], "little")
+        payload = msgspec.msgpack.decode(dctx.decompress(raw[16 : 16 + n_comp], max_output_size=n_raw))
+        now = time.perf_counter()
+        with self._cond:
+            for m in payload["messages"]:
+                kind = m.get("type", "")
+                self.types[kind] = self.types.get(kind, 0) + 1
+                if kind == "SetPositionMessage":
+                    self.positions[m["name"]] = tuple(m["position"])
+                    self.position_times[m["name"]] = now
+                elif kind == "ResetGuiMessage":
+                    self.gui.clear()
+                elif kind.startswith("Gui") and "uuid" in m and "props" in m:
+                    self.gui[m["uuid"]] = {**m["props"], "value": m.get("value"), "type": kind}
+                elif kind == "GuiUpdateMessage" and m.get("uuid") in self.gui:
+                    self.gui[m["uuid"]].update(m["updates"])
+                elif kind == "GuiRemoveMessage":
+                    self.gui.pop(m.get("uuid"), None)
+            self._cond.notify_all()

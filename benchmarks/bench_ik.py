@@ -1,0 +1,132 @@
+"""IK benchmark: verified success rate, single-solve times (cold and warm) and batch throughput per robot.
+
+For each robot, N random reachable targets T = fk(q_true) with q_true uniform inside the joint limits:
+- cold: ik(robot, T) with q0=None, one call per target;
+- warm: q0 = q_true + noise (0.05 rad on revolute joints, 0.005 m on prismatic ones), moved into the limits;
+- batch: ik(robot, T_all) on the (N, 4, 4) stack, cold and warm (median of three runs); '1 thr/s' is the cold batch
+  on one numba thread (what one core gives; the other may be busy on a shared machine).
+Success is re-verified here, independently of the solver: fk at the returned q, the masked position / rotation error
+<= tol and the joints inside their limits. Times by time.perf_counter after a warm-up (compilation) call.
+
+Robots come from robots/<name>.yaml.
+
+    python benchmarks/bench_ik.py [-n 1000] [--tol 1e-9] [--robots puma560 panda ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from app.kinematics import Robot, fk  # noqa: E402
+from app.kinematics.ik import BatchIKResult, IKResult, ik, ik_batch  # noqa: E402
+from app.kinematics.transforms import rotation_log  # noqa: E402
+from app.robotfile import load_robot  # noqa: E402
+
+DEFAULT_ROBOTS = ("puma560", "panda", "stanford", "fanuc", "scara", "cartesian", "ur5", "walker_leg")
+
+
+def load(name: str) -> Robot:
+    """robots/<name>.yaml."""
+    robot: Robot = load_robot(ROOT / "robots" / f"{name}.yaml")
+    return robot
+
+
+def sample(robot: Robot, N: int, rng: np.random.Generator) -> np.ndarray:
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    lo = np.where(np.isfinite(lo), lo, -np.pi)
+    hi = np.where(np.isfinite(hi), hi, np.pi)
+    return rng.uniform(lo, hi, size=(N, robot.n))
+
+
+def verified(robot: Robot, q: np.ndarray, T: np.ndarray, tol: float) -> np.ndarray:
+    """(N,) bool: an independent check of the solver's claims (public fk, numpy rotation log)."""
+    rows = np.asarray(robot.task_mask) != 0
+    Tq = fk(robot, q)
+    dp = T[:, :3, 3] - Tq[:, :3, 3]
+    dr = rotation_log(T[:, :3, :3] @ np.swapaxes(Tq[:, :3, :3], 1, 2))
+    pe = np.linalg.norm(dp[:, rows[:3]], axis=1)
+    re = np.linalg.norm(dr[:, rows[3:]], axis=1)
+    inside = np.all((q >= robot.qlim[:, 0]) & (q <= robot.qlim[:, 1]), axis=1)
+    return (pe <= tol) & (re <= tol) & inside
+
+
+def single(robot: Robot, T: np.ndarray, Q0: np.ndarray | None, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    times = np.empty(len(T))
+    q = np.empty((len(T), robot.n))
+    claimed = np.empty(len(T), dtype=bool)
+    for i in range(len(T)):
+        q0 = None if Q0 is None else Q0[i]
+        t0 = time.perf_counter()
+        res = ik(robot, T[i], q0=q0, tol=tol)
+        times[i] = time.perf_counter() - t0
+        assert isinstance(res, IKResult)
+        q[i], claimed[i] = res.q, res.success
+    return times, q, claimed
+
+
+def batch(robot: Robot, T: np.ndarray, Q0: np.ndarray | None, tol: float, repeats: int = 3) -> tuple[float, object]:
+    """(median wall time of `repeats` batch solves [s], the last result): the machine is shared, one run is noisy."""
+    times = []
+    res: object = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        res = ik(robot, T, q0=Q0, tol=tol)
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)), res
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-n", type=int, default=1000, help="targets per robot")
+    ap.add_argument("--tol", type=float, default=1e-9)
+    ap.add_argument("--robots", nargs="*", default=list(DEFAULT_ROBOTS))
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    N, tol = args.n, args.tol
+    print(f"{N} random reachable targets per robot, tol {tol:g} (verified); times in ms")
+    head = (
+        f"{'robot':<18}{'mask':<8}{'cold ok':>9}{'warm ok':>9}{'cold med':>10}{'cold p95':>10}"
+        f"{'warm med':>10}{'warm p95':>10}{'batch/s':>10}{'1 thr/s':>10}{'warm b/s':>10}{'false ok':>9}"
+    )
+    print(head)
+    for name in args.robots:
+        robot = load(name)
+        rng = np.random.default_rng(args.seed)
+        q_true = sample(robot, N, rng)
+        T = fk(robot, q_true)
+        noise = np.where(robot.is_revolute, 0.05, 0.005) * rng.standard_normal((N, robot.n))
+        Q0 = np.clip(q_true + noise, robot.qlim[:, 0], robot.qlim[:, 1])
+        ik(robot, T[0])  # compile / load the kernels
+        ik_batch(robot, T[:4])
+        tc, qc, cc = single(robot, T, None, tol)
+        tw, qw, cw = single(robot, T, Q0, tol)
+        vc, vw = verified(robot, qc, T, tol), verified(robot, qw, T, tol)
+        tb, b = batch(robot, T, None, tol)
+        tbw, bw = batch(robot, T, Q0, tol)
+        threads = numba.get_num_threads()
+        numba.set_num_threads(1)
+        tb1, b1 = batch(robot, T, None, tol)
+        numba.set_num_threads(threads)
+        assert isinstance(b, BatchIKResult) and isinstance(bw, BatchIKResult) and isinstance(b1, BatchIKResult)
+        vb, vbw = verified(robot, b.q, T, tol), verified(robot, bw.q, T, tol)
+        false_ok = int(np.sum(cc & ~vc) + np.sum(cw & ~vw) + np.sum(b.success & ~vb) + np.sum(bw.success & ~vbw))
+        mask = "".join("xyzXYZ"[i] if m else "-" for i, m in enumerate(np.asarray(robot.task_mask) != 0))
+        print(
+            f"{robot.name[:17]:<18}{mask:<8}{100 * vc.mean():>8.1f}%{100 * vw.mean():>8.1f}%"
+            f"{1e3 * np.median(tc):>10.3f}{1e3 * np.percentile(tc, 95):>10.3f}"
+            f"{1e3 * np.median(tw):>10.3f}{1e3 * np.percentile(tw, 95):>10.3f}"
+            f"{vb.sum() / tb:>10.0f}{verified(robot, b1.q, T, tol).sum() / tb1:>10.0f}{vbw.sum() / tbw:>10.0f}{false_ok:>9d}"
+        )
+
+
+if __name__ == "__main__":
+    main()

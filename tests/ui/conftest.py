@@ -1,0 +1,51 @@
+"""Fixtures for tests on a real viser server (port 0) with wire-protocol clients."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from app.ui.server import PendantServer
+from app.ui.session import Session
+from app.ui.wsclient import WireClient
+
+ROBOTS = Path(__file__).resolve().parents[2] / "robots"
+
+
+def wait_until(predicate, timeout: float = 10.0) -> bool:  # type: ignore[no-untyped-def]
+    """Poll predicate until true (for state that another thread produces)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.01)
+    return bool(predicate())
+
+
+def connect(server: PendantServer) -> tuple[WireClient, Session]:
+    """A wire client connected to server, and the Session the server made for it."""
+    before = set(server.sessions)
+    client = WireClient(server.port)
+    assert wait_until(lambda: len(set(server.sessions) - before) == 1), "no session for the new client"
+    (cid,) = set(server.sessions) - before
+    session = server.sessions[cid]
+    assert client.wait_for(lambda: any(p.get("type") == "GuiSliderMessage" for p in client.gui.values()) or
+                           session.snapshot.scene is None)
+    return client, session
+
+
+@pytest.fixture
+def server() -> Iterator[PendantServer]:
+    s = PendantServer([ROBOTS], port=0, watch=False, default="scara.yaml")
+    yield s
+    s.stop()
+
+
+@pytest.fixture
+def shared_server() -> Iterator[PendantServer]:
+    s = PendantServer([ROBOTS], port=0, watch=False, shared=True, default="scara.yaml")
+    yield s
+    s.stop()
