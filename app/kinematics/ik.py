@@ -41,7 +41,7 @@ DEFAULT_MAX_ITER = 100  # iterations per attempt
 DEFAULT_RESTARTS = 50  # random restarts after the first attempt
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # eq on numpy fields is ambiguous: compare the fields
 class IKResult:
     """One IK solve.
 
@@ -61,7 +61,7 @@ class IKResult:
     reason: str = ""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class BatchIKResult:
     """N IK solves (ik on a (N, 4, 4) target): per-target arrays, row i equal to ik on target i alone.
 

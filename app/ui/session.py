@@ -36,6 +36,8 @@ class Session:
         self.toggles = Toggles()
         self.view: SceneView | None = None
         self.panels: list[Panel] = []
+        # State a panel keeps across GUI rebuilds (a language switch rebuilds every widget): panel name -> anything.
+        self.panel_state: dict[str, object] = {}
         self.read_only = False
         self._lock = threading.RLock()
         self._pending = threading.Lock()
@@ -49,8 +51,10 @@ class Session:
         self.rebuild()
 
     # --- building ---------------------------------------------------------------------------------------------
-    def rebuild(self) -> None:
-        """Build (or rebuild, after a language switch or another robot) the whole GUI and scene from the state."""
+    def rebuild(self, scene: bool = True) -> None:
+        """Build the GUI (and, unless scene=False, the 3D scene) from the state: on connect, when another robot or a
+        reloaded file is shown (scene=True: every scene node goes, panel_state too), and after a language switch
+        (scene=False: the scene and panel_state stay, only the widgets are made again)."""
         with self._lock:
             if self._closed:
                 return
@@ -58,11 +62,15 @@ class Session:
             self.snapshot = snap
             gui = self.client.gui
             with self.client.atomic():
+                for p in self.panels:
+                    p.close()
                 gui.reset()
-                self.client.scene.reset()
-                self.view = None
-                if snap.scene is not None:
-                    self.view = SceneView(self.client.scene, snap.scene, self.tr, self.toggles)
+                if scene or self.view is None:
+                    self.client.scene.reset()
+                    self.panel_state.clear()
+                    self.view = None
+                    if snap.scene is not None:
+                        self.view = SceneView(self.client.scene, snap.scene, self.tr, self.toggles)
                 self.panels = [cls(self) for cls in PANELS]
                 for p in self.panels:
                     p.build(snap)
@@ -73,7 +81,9 @@ class Session:
     def set_language(self, lang: str) -> None:
         """Switch this tab's language; the robot state is untouched."""
         self.tr = Translator(lang)
-        self.rebuild()
+        if self.view is not None:
+            self.view.tr = self.tr
+        self.rebuild(scene=False)
 
     def set_toggles(self, toggles: Toggles) -> None:
         with self._lock:

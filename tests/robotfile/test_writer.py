@@ -90,7 +90,8 @@ def test_format_number() -> None:
     assert format_number(math.pi / 2 * (1 + 2**-52), DEG) == "90"  # 1-ulp noise is dropped
     x = 1.2345678901234567  # needs 17 digits to read back exactly
     assert format_number(x) == "1.2345678901234567"
-    assert format_number(2.8973, DEG) == "166.00231398137235"
+    text = format_number(2.8973, DEG)  # Panda's limit written in degrees: as many digits as reading back takes
+    assert float(text) * DEG == 2.8973 and text.startswith("166.003")
     with pytest.raises(ValueError):
         format_number(math.inf)
 
