@@ -5,12 +5,15 @@ workspace and show/teach to this namespace). Units are SI throughout: metres and
 """
 
 from .kinematics import (
+    IKResult,
     Robot,
     condition_number,
     ctraj,
     fk,
     fk_frames,
     fk_positions,
+    ik,
+    ik_solutions,
     jacobian,
     jtraj,
     linear,
@@ -25,6 +28,7 @@ from .kinematics import (
 from .robotfile import RobotFileError, load_robot, load_scene
 
 __all__ = [
+    "IKResult",
     "Robot",
     "RobotFileError",
     "condition_number",
@@ -32,6 +36,8 @@ __all__ = [
     "fk",
     "fk_frames",
     "fk_positions",
+    "ik",
+    "ik_solutions",
     "jacobian",
     "jtraj",
     "linear",

@@ -162,3 +162,19 @@ def merged_by_frame(visuals: list[Visual]) -> dict[tuple[int, Role], trimesh.Tri
     for v in visuals:
         groups.setdefault((v.frame, v.role), []).append(v.mesh)
     return {k: trimesh.util.concatenate(ms) for k, ms in groups.items()}
+
+
+def camera_for(points: np.ndarray, up: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:
+    """(camera position, look-at point) [m] that frame `points` (N, 3) from a front-right, slightly raised view.
+
+    up: (3,) the scene's up direction; size: a characteristic length used as the minimum extent.
+    """
+    up = np.asarray(up, dtype=np.float64) / np.linalg.norm(up)
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    center = (lo + hi) / 2
+    radius = max(float(np.linalg.norm(hi - lo)) / 2, 0.3 * size)
+    side = np.array([1.0, -1.4, 0.0]) if abs(up[2]) > 0.5 else np.array([0.0, 1.0, -1.4])
+    side = side - np.dot(side, up) * up
+    side /= np.linalg.norm(side)
+    eye = center + 2.6 * radius * (side + 0.55 * up)
+    return eye, center

@@ -117,14 +117,15 @@ def main() -> None:
         tb1, b1 = batch(robot, T, None, tol)
         numba.set_num_threads(threads)
         assert isinstance(b, BatchIKResult) and isinstance(bw, BatchIKResult) and isinstance(b1, BatchIKResult)
-        vb, vbw = verified(robot, b.q, T, tol), verified(robot, bw.q, T, tol)
-        false_ok = int(np.sum(cc & ~vc) + np.sum(cw & ~vw) + np.sum(b.success & ~vb) + np.sum(bw.success & ~vbw))
+        vb, vbw, vb1 = (verified(robot, x.q, T, tol) for x in (b, bw, b1))
+        claims = [(cc, vc), (cw, vw), (b.success, vb), (bw.success, vbw), (b1.success, vb1)]
+        false_ok = int(sum(np.sum(c & ~v) for c, v in claims))  # claimed successes the re-check refutes
         mask = "".join("xyzXYZ"[i] if m else "-" for i, m in enumerate(np.asarray(robot.task_mask) != 0))
         print(
             f"{robot.name[:17]:<18}{mask:<8}{100 * vc.mean():>8.1f}%{100 * vw.mean():>8.1f}%"
             f"{1e3 * np.median(tc):>10.3f}{1e3 * np.percentile(tc, 95):>10.3f}"
             f"{1e3 * np.median(tw):>10.3f}{1e3 * np.percentile(tw, 95):>10.3f}"
-            f"{vb.sum() / tb:>10.0f}{verified(robot, b1.q, T, tol).sum() / tb1:>10.0f}{vbw.sum() / tbw:>10.0f}{false_ok:>9d}"
+            f"{vb.sum() / tb:>10.0f}{vb1.sum() / tb1:>10.0f}{vbw.sum() / tbw:>10.0f}{false_ok:>9d}"
         )
 
 

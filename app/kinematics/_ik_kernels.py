@@ -35,6 +35,7 @@ _MU_UP = 5.0  # after a rejected step
 _STALL_WINDOW = 8  # iterations; an attempt that does not halve its cost within a window is abandoned
 _TWO_PI = 2.0 * math.pi
 _H_PROBE = 0.1  # finite-difference step of the geodesic acceleration, in units of the LM step
+_FAST = 0.25  # an accepted step that cut the cost below this fraction counts as fast progress
 _ALPHA = 0.75  # largest accepted |acceleration| / |step| ratio (times 2), Transtrum & Sethna's suggestion
 
 
@@ -196,31 +197,39 @@ def _normal_eq(J, e, w, A, g):  # pragma: no cover - compiled
     return tr / n
 
 
+@njit(cache=True, inline="always")
+def _scratch(n, k):  # pragma: no cover - compiled
+    """The 2-D work arrays of _attempt, allocated once per target:
+    (T (3, 4), Tp (3, 4), J (6, n), Jn (6, n), axes (k, 3), orig (k, 3), A (n, n), M (n, n))."""
+    return (
+        np.empty((3, 4)),
+        np.empty((3, 4)),
+        np.empty((6, n)),
+        np.empty((6, n)),
+        np.empty((k, 3)),
+        np.empty((k, 3)),
+        np.empty((n, n)),
+        np.empty((n, n)),
+    )
+
+
 @njit(cache=True)
-def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Bq, fixed, res):  # pragma: no cover - compiled
+def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res):  # pragma: no cover - compiled
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached.
 
-    Bq (5, n) and fixed (n,) are scratch. res (3,) <- position error, rotation error, cost at q.
-    Returns (iterations, converged).
+    Scratch, allocated once per target: Wv (8, max(n, 6)) vectors, Wm the tuple from _scratch, fixed (n,).
+    res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
     """
     n = q.shape[0]
-    k = path.shape[0]
-    T = np.empty((3, 4))  # small fixed-size arrays; numba keeps them cheap
-    Tp = np.empty((3, 4))
-    J = np.empty((6, n))
-    Jn = np.empty((6, n))
-    axes = np.empty((k, 3))
-    orig = np.empty((k, 3))
-    e = np.empty(6)
-    en = np.empty(6)
-    ev = np.empty(6)
-    A = np.empty((n, n))
-    M = np.empty((n, n))
-    g = Bq[0]
-    dq = Bq[1]
-    qn = Bq[2]
-    acc = Bq[3]
-    gv = Bq[4]
+    T, Tp, J, Jn, axes, orig, A, M = Wm
+    e = Wv[5, :6]
+    en = Wv[6, :6]
+    ev = Wv[7, :6]
+    g = Wv[0, :n]
+    dq = Wv[1, :n]
+    qn = Wv[2, :n]
+    acc = Wv[3, :n]
+    gv = Wv[4, :n]
     _jacobian_into(P, path, BT, q, T, axes, orig, J)
     _log_err(Tt, T, e)
     pe, re, cost = _norms(e, w)
@@ -229,6 +238,7 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Bq, fixed, res):  # pragma
         return 0, True
     mu = _MU0
     it = 0
+    slow = True
     window_cost = cost
     window_it = 0
     while it < max_iter:
@@ -254,32 +264,37 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Bq, fixed, res):  # pragma
                 break
         # Geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885, 2012): the error's second directional
         # derivative along dq, by a finite difference, bends the step along the curved valley that a near-singular
-        # solution sits in; plain LM crawls there. The step is dq + acc/2, or dq when the correction is large.
-        for j in range(n):
-            qn[j] = q[j] + _H_PROBE * dq[j]
-        _fk_into(P, path, BT, qn, Tp)
-        _log_err(Tt, Tp, ev)
-        for r in range(6):
-            jv = 0.0
+        # solution sits in; plain LM crawls there. The step is dq + acc/2, or dq when the correction is large. It
+        # costs one more fk, so it is only computed while progress is slow (the quadratic finish does not need it).
+        half = 0.0
+        if slow:
             for j in range(n):
-                jv += J[r, j] * dq[j]
-            ev[r] = (2.0 / _H_PROBE) * ((ev[r] - e[r]) / _H_PROBE + jv)
-        for j in range(n):
-            s = 0.0
+                qn[j] = q[j] + _H_PROBE * dq[j]
+            _fk_into(P, path, BT, qn, Tp)
+            _log_err(Tt, Tp, ev)
             for r in range(6):
-                if w[r] != 0.0:
-                    s += w[r] * J[r, j] * ev[r]
-            gv[j] = s
-        _backsolve(M, gv, fixed, acc)
-        na = 0.0
-        nv = 0.0
+                jv = 0.0
+                for j in range(n):
+                    jv += J[r, j] * dq[j]
+                ev[r] = (2.0 / _H_PROBE) * ((ev[r] - e[r]) / _H_PROBE + jv)
+            for j in range(n):
+                s = 0.0
+                for r in range(6):
+                    if w[r] != 0.0:
+                        s += w[r] * J[r, j] * ev[r]
+                gv[j] = s
+            _backsolve(M, gv, fixed, acc)
+            na = 0.0
+            nv = 0.0
+            for j in range(n):
+                na += acc[j] * acc[j]
+                nv += dq[j] * dq[j]
+            # far from the solution the correction is often large; then the plain LM step is taken
+            half = 0.5 if 4.0 * na <= _ALPHA * _ALPHA * nv else 0.0  # 2|a| <= α|v|
         for j in range(n):
-            na += acc[j] * acc[j]
-            nv += dq[j] * dq[j]
-        # far from the solution the correction is often large; then the plain LM step is taken
-        half = 0.5 if 4.0 * na <= _ALPHA * _ALPHA * nv else 0.0  # 2|a| <= α|v|
-        for j in range(n):
-            qn[j] = q[j] + dq[j] + half * acc[j]
+            qn[j] = q[j] + dq[j]
+            if half > 0.0:
+                qn[j] += half * acc[j]
         _project(qn, L)
         _jacobian_into(P, path, BT, qn, T, axes, orig, Jn)
         _log_err(Tt, T, en)
@@ -289,12 +304,14 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Bq, fixed, res):  # pragma
                 q[j] = qn[j]
             J, Jn = Jn, J
             e, en = en, e
+            slow = cost_n > _FAST * cost
             pe, re, cost = pe_n, re_n, cost_n
             res[0], res[1], res[2] = pe, re, cost
             if pe <= tol and re <= tol:
                 return it, True
             mu = max(mu * _MU_DOWN, _MU_MIN)
         else:
+            slow = True
             mu *= _MU_UP
             if mu > _MU_MAX:
                 return it, False  # a local minimum (or a tol below what float64 can reach)
@@ -340,7 +357,9 @@ def _solve_core(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
     state[0] = np.uint64(int(S[3]))
     q = np.empty(n)
     best = np.empty(n)
-    Bq = np.empty((5, n))
+    k = path.shape[0]
+    Wv = np.empty((8, max(n, 6)))
+    Wm = _scratch(n, k)
     fixed = np.zeros(n, dtype=np.bool_)
     res = np.empty(3)
     for j in range(n):
@@ -359,7 +378,7 @@ def _solve_core(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
                 if not (math.isfinite(lo) and math.isfinite(hi)):
                     lo, hi = -math.pi, math.pi
                 q[j] = lo + (hi - lo) * _rand(state)
-        iters, ok = _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Bq, fixed, res)
+        iters, ok = _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res)
         total += iters
         if ok or res[2] < best_cost:
             best_cost = res[2]
@@ -369,12 +388,8 @@ def _solve_core(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
             break
     _nearest_turn(best, ref, L)
     # Verify at the returned q: the residual recomputed from scratch and the limits checked inclusively.
-    k = path.shape[0]
-    T = np.empty((3, 4))
-    J = np.empty((6, n))
-    axes = np.empty((k, 3))
-    orig = np.empty((k, 3))
-    e = np.empty(6)
+    T, _, J, _, axes, orig, _, _ = Wm
+    e = Wv[5, :6]
     _jacobian_into(P, path, BT, best, T, axes, orig, J)
     _log_err(Tt, T, e)
     pe, re, _ = _norms(e, w)

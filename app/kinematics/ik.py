@@ -7,7 +7,8 @@ cost, larger after one that did not (Levenberg 1944, Marquardt 1963; Nocedal & W
 sec. 10.3), so the finish is close to Gauss–Newton and quadratic. Joint limits act during the iteration: a coordinate
 at a limit whose step points outwards is held and the step solved again, every step is projected into the limits
 (revolute joints whose range covers a full turn wrap by 2π, prismatic joints never wrap, continuous joints are free).
-A start that stalls is followed by random restarts inside the limits from a seeded generator.
+A start that stalls is followed by random restarts inside the limits from a seeded generator (splitmix64 in the
+kernel, so a batch needs no per-target numpy state; the same seed gives the same result).
 
 Success is claimed only after verification: fk is recomputed at the returned q, and the position error (norm of the
 masked x y z components) and the rotation error (norm of the masked rx ry rz components) are both <= tol, with every
@@ -34,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _ik_kernels
 from .chain import Array, Robot
 from .fk import _packed
-from .jacobian import jacobian_and_pose, task_rows
+from .jacobian import jacobian_and_pose
 from .transforms import rotation_log
 
 DEFAULT_MAX_ITER = 100  # iterations per attempt
@@ -108,7 +109,7 @@ def _limits(robot: Robot) -> tuple[Array, Array]:
     L = np.ascontiguousarray(np.column_stack([lo, hi, mode, rev.astype(np.float64)]))
     # Cold start: home, moved into the limits (a home outside them would only waste the first attempt).
     home = np.asarray(robot.home, dtype=np.float64)
-    start = np.where(cont, home, np.clip(home, np.where(np.isfinite(lo), lo, home), np.where(np.isfinite(hi), hi, home)))
+    start = np.clip(home, np.where(np.isfinite(lo), lo, home), np.where(np.isfinite(hi), hi, home))
     return L, start
 
 

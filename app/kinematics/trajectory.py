@@ -15,12 +15,18 @@ Shapes: a joint argument q0, q1 of shape (n,) gives outputs (M, n); scalar q0, q
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .transforms import homogeneous, matrix_to_quat, quat_to_matrix
+
+if TYPE_CHECKING:
+    from .chain import Robot
 
 Array = NDArray[np.float64]
 TimeArg = int | ArrayLike
@@ -306,3 +312,123 @@ def ctraj(T0: ArrayLike, T1: ArrayLike, t_or_steps: TimeArg | None = None, s: Ar
     out[sa == 0.0] = A
     out[sa == 1.0] = B
     return out
+
+
+# --- cartesian_path: a pose path turned into joint values -------------------------------------------------------------
+# Default largest joint change between neighbouring samples before it counts as a jump onto another IK branch: a
+# straight line sampled at the pendant's 50 Hz moves a joint by well under a degree a sample, so 20° (or a quarter of a
+# prismatic joint's range) only trips on a real flip (an elbow or wrist switching over near a singularity).
+JUMP_REVOLUTE = math.radians(20.0)
+JUMP_PRISMATIC_FRACTION = 0.25
+JUMP_PRISMATIC_UNBOUNDED = 0.1  # [m], for a prismatic joint without finite limits
+# A sample the warm-started solve misses is approached through this many intermediate poses before giving up: a
+# large step between samples can leave the previous solution outside the solver's basin.
+SUBDIVIDE = (0.25, 0.5, 0.75)
+
+
+@dataclass(frozen=True, eq=False)
+class PathResult:
+    """cartesian_path's answer.
+
+    q: (k, n) joint values [rad | m] of the samples solved, in order (k = M on success, k = failed_index on failure).
+    success: every sample solved without a jump. failed_index: the first sample that could not be solved (None on
+    success). reason: why, in one sentence naming the sample ('' on success): out of reach, a joint held at its
+    limit, or a jump between samples.
+    """
+
+    q: Array
+    success: bool
+    failed_index: int | None = None
+    reason: str = ""
+
+
+def _jump_limits(robot: Robot) -> Array:
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    span = np.where(np.isfinite(hi - lo), hi - lo, np.inf)
+    prismatic = np.where(np.isfinite(span), JUMP_PRISMATIC_FRACTION * span, JUMP_PRISMATIC_UNBOUNDED)
+    return np.where(np.asarray(robot.is_revolute), JUMP_REVOLUTE, prismatic)
+
+
+def _jump(robot: Robot, q_prev: Array, q: Array, limit: Array) -> str:
+    """'' when no joint moved more than its limit between two samples, else a phrase naming the worst joint."""
+    d = np.abs(q - q_prev)
+    over = d - limit
+    j = int(np.argmax(over))
+    if over[j] <= 0:
+        return ""
+    name = robot.joint_names[j] or f"q{j + 1}"
+    if robot.is_revolute[j]:
+        size = f"{math.degrees(d[j]):.3g}°"
+    else:
+        size = f"{d[j]:.3g} m"
+    return f"joint {name} would jump by {size} from the previous sample (another IK branch, likely near a singularity)"
+
+
+def cartesian_path(
+    robot: Robot,
+    T_list: ArrayLike,
+    q0: ArrayLike,
+    mask: ArrayLike | None = None,
+    tol: float = 1e-9,
+    max_step: ArrayLike | None = None,
+) -> PathResult:
+    """Joint values along a pose path: IK at every sample, warm-started from the previous solution.
+
+    T_list: (M, 4, 4) world poses of the tool [m] (e.g. from ctraj); q0: (n,) start configuration [rad | m], the warm
+    start of sample 0 (it need not reach T_list[0]); mask: six task weights (world x y z rx ry rz), default
+    robot.task_mask (a 4-axis arm solves position and yaw); tol: per-sample IK tolerance [m | rad];
+    max_step: largest joint change between neighbouring samples, (n,) or scalar [rad | m], default 20° for revolute
+    joints and a quarter of a prismatic joint's range.
+
+    Each sample is solved from the previous one without random restarts, so the path stays on one IK branch; revolute
+    results are taken nearest the previous sample modulo 2π (ik does this), so there are no ±180° jumps, and prismatic
+    joints are never wrapped. A sample that the warm start misses is retried through a few intermediate poses from the
+    previous sample. The path stops at the first sample that still cannot be solved, or whose solution would jump
+    (max |Δq| above max_step): PathResult.failed_index names it and reason says why (out of reach by how much, the
+    joint held at its limit, or the joint that would jump) — never a silent jump.
+    """
+    from .ik import IKResult, ik  # ik is the heavy (compiled) module; import it when a path is asked for
+
+    T = np.asarray(T_list, dtype=np.float64)
+    if T.ndim != 3 or T.shape[1:] != (4, 4):
+        raise ValueError(f"cartesian_path: T_list must have shape (M, 4, 4), got {T.shape}")
+    if T.shape[0] == 0:
+        raise ValueError("cartesian_path: T_list is empty")
+    if not np.all(np.isfinite(T)):
+        raise ValueError("cartesian_path: T_list contains NaN or inf")
+    n = robot.n
+    q_prev = np.asarray(q0, dtype=np.float64)
+    if q_prev.shape != (n,) or not np.all(np.isfinite(q_prev)):
+        raise ValueError(f"cartesian_path: q0 must be {n} finite joint values, got {q_prev!r}")
+    limit = _jump_limits(robot) if max_step is None else np.broadcast_to(np.abs(np.asarray(max_step, float)), (n,))
+
+    def solve(target: Array, start: Array) -> IKResult:
+        res = ik(robot, target, q0=start, mask=mask, tol=tol, restarts=0)
+        assert isinstance(res, IKResult)
+        return res
+
+    out = np.empty((T.shape[0], n))
+    T_prev: Array | None = None
+    for k in range(T.shape[0]):
+        res = solve(T[k], q_prev)
+        why = "" if res.success else res.reason
+        jump = _jump(robot, q_prev, res.q, limit) if res.success and k > 0 else ""
+        if (why or jump) and T_prev is not None:
+            # approach the sample through intermediate poses, each warm-started from the last
+            q_step, ok = q_prev, True
+            for s in (*SUBDIVIDE, 1.0):
+                T_s = ctraj(T_prev, T[k], s=[s])[0] if s < 1.0 else T[k]
+                r = solve(T_s, q_step)
+                if not r.success or _jump(robot, q_step, r.q, limit):
+                    ok = False
+                    break
+                q_step = r.q
+            if ok:
+                res, why, jump = r, "", ""
+        if why or jump:
+            where = f"sample {k} of {T.shape[0]}"
+            return PathResult(q=out[:k].copy(), success=False, failed_index=k, reason=f"{where}: {why or jump}")
+        out[k] = res.q
+        q_prev = res.q
+        T_prev = T[k]
+    return PathResult(q=out, success=True)

@@ -4,7 +4,7 @@
     term   := unary (("*" | "/") unary)*
     unary  := ("-" | "+") unary | atom
     atom   := NUMBER | "pi" | NAME | "(" expr ")"
-    value  := expr [UNIT]          UNIT in deg ° rad m cm mm s
+    value  := expr [UNIT]          UNIT in deg ° rad m cm mm
 
 Examples: "pi/2", "-pi/2.5", "180/180*pi", "pi/2 rad", "90 deg", "300 mm", "60 + i" (i a sweep variable).
 A recursive-descent parser over a token list: nothing is ever handed to eval, and only +, -, *, / on floats exist.
@@ -27,7 +27,6 @@ UNITS: dict[str, tuple[str, float]] = {
     "m": ("length", 1.0),
     "cm": ("length", 1e-2),
     "mm": ("length", 1e-3),
-    "s": ("time", 1.0),
 }
 
 MAX_LENGTH = 200  # characters: "a short expression"; longer text is almost certainly a mistake

@@ -12,6 +12,7 @@ import difflib
 import importlib
 import math
 import os
+import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -87,6 +88,7 @@ COLOR_NAMES: dict[str, tuple[float, float, float]] = {
 }
 
 _KIND_WORDS = {"length": "a length", "angle": "an angle", "time": "a time", "plain": "a plain number"}
+_SECONDS = re.compile(r"\s*(.*?[^\s])\s*s\s*")
 _MAP_TAG = "tag:yaml.org,2002:map"
 _SEQ_TAG = "tag:yaml.org,2002:seq"
 
@@ -292,8 +294,10 @@ def compile_quantity(v: V, kind: str) -> Callable[[Mapping[str, tuple[float, str
         return lambda _vars: si
 
     text = val
+    seconds = _SECONDS.fullmatch(text) if kind == "time" else None  # "0.5 s": seconds are the only time unit
+    source = seconds.group(1) if seconds else text
     try:
-        parsed = expr.parse(text)
+        parsed = expr.parse(source)
     except expr.ExprError as exc:
         if exc.code == "not_finite":
             raise v.error("not_finite", value=text) from None

@@ -263,7 +263,9 @@ def _read_sweep(v: V) -> tuple[str, str, list[float]]:
         raise v.error("sweep_form")
     var = e["var"].text()
     if not _VAR_NAME.fullmatch(var) or var in expr.UNITS or var.lower() in ("pi", "nan", "inf", "infinity"):
-        raise e["var"].error("bad_expression", text=var, reason="a variable name is a word like i or s, not a unit")
+        raise e["var"].error(
+            "bad_expression", text=var, reason="a variable name is a word like i or s (not pi or a unit)"
+        )
     # The variable's kind comes from the first unit written on from/to/step; values without a unit use the
     # file's unit of that kind, as every other number in the file does.
     kind = "plain"

@@ -94,7 +94,8 @@ class SceneView:
         api.set_up_direction((float(up[0]), float(up[1]), float(up[2])))
         self.world = api.add_frame(f"{root}/world", axes_length=0.15 * size, axes_radius=0.006 * size)
         self.grid = api.add_grid(
-            f"{root}/grid", width=4 * size, height=4 * size, cell_size=_nice(size / 10), section_size=_nice(size / 2)
+            f"{root}/grid", width=2 * size, height=2 * size, cell_size=_nice(size / 10), section_size=_nice(size / 2),
+            plane="xy"
         )
         for k, body in enumerate(scene.bodies):
             api.add_box(

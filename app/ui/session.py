@@ -16,6 +16,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 import viser
 
+from app.geometry import camera_for
+from app.kinematics import fk_frames
+
 from .i18n import Translator
 from .panels import PANELS, Panel
 from .scene import SceneView, Toggles
@@ -71,12 +74,24 @@ class Session:
                     self.view = None
                     if snap.scene is not None:
                         self.view = SceneView(self.client.scene, snap.scene, self.tr, self.toggles)
+                        self._aim_camera(snap)
                 self.panels = [cls(self) for cls in PANELS]
                 for p in self.panels:
                     p.build(snap)
                 self._built_scene_version = snap.scene_version
                 self._draw(snap)
             self.client.flush()
+
+    def _aim_camera(self, snap: Snapshot) -> None:
+        """Point this tab's camera at the scene (once per scene, so a student's own view is kept across updates)."""
+        assert self.view is not None and snap.scene is not None
+        pts = [fk_frames(sr.robot, q)[:, :3, 3] for sr, q in zip(snap.scene.robots, snap.q)]
+        pts += [b.T[:3, 3][None] for b in snap.scene.bodies]
+        eye, center = camera_for(np.concatenate(pts), snap.scene.up, self.view.size)
+        cam = self.client.camera
+        cam.up_direction = tuple(float(x) for x in snap.scene.up)
+        cam.position = tuple(float(x) for x in eye)
+        cam.look_at = tuple(float(x) for x in center)
 
     def set_language(self, lang: str) -> None:
         """Switch this tab's language; the robot state is untouched."""

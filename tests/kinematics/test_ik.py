@@ -99,7 +99,7 @@ def test_beyond_reach_fails_with_a_reason() -> None:
     res = single(r, transl(2.0, 0.0, 0.5), restarts=5)
     assert not res.success
     assert res.reason.startswith("out of reach")
-    assert "m from the nearest pose found" in res.reason
+    assert "from the nearest pose found" in res.reason
     # the Puma reaches about 0.92 m from its shoulder, so the nearest pose is > 1 m away; and the reported error is
     # the verified one at the returned q
     assert res.position_error > 1.0

@@ -700,7 +700,12 @@ def test_every_code_is_tested_or_scene_only() -> None:
         "times_order",
         "motion_no_robot",
     }
-    assert set(TEMPLATES) <= tested_here | elsewhere, set(TEMPLATES) - tested_here - elsewhere
+    try:  # the URDF reader registers its own codes (and tests them in test_urdf.py)
+        from app.robotfile.urdf import URDF_TEMPLATES
+    except ImportError:
+        URDF_TEMPLATES = {}
+    ours = set(TEMPLATES) - set(URDF_TEMPLATES)
+    assert ours <= tested_here | elsewhere, ours - tested_here - elsewhere
 
 
 def test_style_example(tmp_path: Path) -> None:
@@ -708,7 +713,9 @@ def test_style_example(tmp_path: Path) -> None:
     robots = tmp_path / "robots"
     robots.mkdir()
     text = (Path(__file__).parents[2] / "robots" / "scara.yaml").read_text()
-    text = text.replace("{name: J4, type: prismatic, theta: 0, a: 0, alpha: 0, qlim: [0, 180]}", "{name: J4, type: prismatic}")
+    text = text.replace(
+        "{name: J4, type: prismatic, theta: 0, a: 0, alpha: 0, qlim: [0, 180]}", "{name: J4, type: prismatic}"
+    )
     (robots / "scara.yaml").write_text(text)
     line = text.splitlines().index("  - {name: J4, type: prismatic}") + 1
     cwd = os.getcwd()

@@ -65,11 +65,11 @@ def test_scara_hand_derived() -> None:
     np.testing.assert_allclose(r.pose("seed_start"), np.array([30, 0, 60, 0]) * [DEG, DEG, DEG, 1e-3])
     np.testing.assert_allclose(r.pose("seed_end"), [90 * DEG, 45 * DEG, 90 * DEG, 0.160])
     assert r.qlim[3].tolist() == [0.0, 0.18]
-    np.testing.assert_array_equal(r.ik_mask, [1, 1, 1, 0, 0, 1])  # type: ignore[arg-type]
+    np.testing.assert_array_equal(r.ik_mask, [1, 1, 1, 0, 0, 1])
 
 
 def test_cartesian_consequences() -> None:
-    """DESIGN.md 'Consequences': tool at (300, 0, 0) mm at q = 0; X moves +y, Y moves +x, Z moves +z; U turns about z."""
+    """DESIGN.md 'Consequences': tool at (300, 0, 0) mm at q = 0; X moves +y, Y +x, Z +z; U turns about z."""
     T0 = _p("cartesian.yaml", [0, 0, 0, 0])
     np.testing.assert_allclose(T0[:3, 3], [0.3, 0.0, 0.0], atol=1e-12)
     np.testing.assert_allclose(_p("cartesian.yaml", [100, 0, 0, 0])[:3, 3], [0.3, 0.1, 0.0], atol=1e-12)
@@ -148,3 +148,23 @@ def test_walker_scene_bases_place_the_feet() -> None:
     expect = rotz(math.pi / 2) @ [0.0, 0.15, 0.25] + [0, 0, -0.05]
     np.testing.assert_allclose(fk(leg1, np.zeros(3))[:3, 3], expect, atol=1e-12)
     np.testing.assert_allclose(expect, [-0.15, 0.0, 0.20], atol=1e-12)
+
+
+def test_matlab_style_radians_equal_degrees() -> None:
+    """The docs' keyword-form example: the Cartesian table with the toolbox's pi expressions and 'rad'."""
+    from app.robotfile import robot_from_yaml
+
+    text = """
+    units: {length: mm, angle: deg}
+    convention: modified
+    joints:
+      - {type: prismatic, theta: pi/2 rad, a: 0, alpha: -pi/2 rad, qlim: [0, 500]}
+      - {type: prismatic, theta: pi/2 rad, a: 0, alpha: pi/2 rad, qlim: [0, 400]}
+      - {type: prismatic, theta: -pi/2 rad, a: 0, alpha: -pi/2 rad, qlim: [0, 300]}
+      - {type: revolute, a: 300, qlim: ["-100*pi/180 rad", 100]}
+    """
+    a = robot_from_yaml(text)
+    b = load_robot(ROBOTS / "cartesian.yaml")
+    q = np.random.default_rng(2).uniform(b.qlim[:, 0], b.qlim[:, 1], (100, 4))
+    np.testing.assert_allclose(fk(a, q), fk(b, q), atol=1e-12)
+    np.testing.assert_allclose(a.qlim, b.qlim, rtol=1e-15)

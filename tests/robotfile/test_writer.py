@@ -36,7 +36,7 @@ def assert_same_robot(a: Robot, b: Robot, seed: int = 0) -> None:
     if a.ik_mask is None:
         assert b.ik_mask is None
     else:
-        np.testing.assert_array_equal(a.ik_mask, b.ik_mask)  # type: ignore[arg-type]
+        np.testing.assert_array_equal(a.ik_mask, b.ik_mask)
     assert a.v_max == pytest.approx(b.v_max, rel=1e-12) and a.w_max == pytest.approx(b.w_max, rel=1e-12)
     assert a.color == b.color
     lo = np.where(np.isfinite(a.qlim[:, 0]), a.qlim[:, 0], -math.pi)

@@ -1,0 +1,72 @@
+"""Headless Debian Chromium driven by Playwright, for the end-to-end tests (no browser is ever downloaded)."""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+
+
+def require_chromium() -> None:
+    """Skip when Chromium is missing on a developer machine; in CI (CI=true) a missing browser is a failure."""
+    if not Path(CHROMIUM).exists():
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"Chromium not found at {CHROMIUM}; .ci/run installs Debian's chromium")
+        pytest.skip("Debian's chromium is not installed")
+
+
+@contextmanager
+def chromium_page(user_data_dir: Path, width: int = 1280, height: int = 800) -> Iterator[Any]:
+    """A page in a fresh headless Chromium profile (Playwright passes --headless and the profile directory)."""
+    require_chromium()
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        ctx = p.chromium.launch_persistent_context(
+            str(user_data_dir),
+            executable_path=CHROMIUM,
+            args=FLAGS,
+            headless=True,
+            viewport={"width": width, "height": height},
+        )
+        try:
+            yield ctx.new_page()
+        finally:
+            ctx.close()
+
+
+def canvas_pixels(page: Any) -> np.ndarray:
+    """The 3D canvas as an (H, W, 3) uint8 array, from a screenshot of its bounding box."""
+    import imageio.v3 as iio
+
+    png = page.locator("canvas").first.screenshot()
+    return np.asarray(iio.imread(io.BytesIO(png)))[..., :3]
+
+
+def slider_for_label(page: Any, label: str) -> Any:
+    """The slider of the GUI row labelled `label` (viser labels point at their widget by id)."""
+    target = page.locator("label", has_text=label).first.get_attribute("for")
+    return page.locator(f'[id="{target}"]')
+
+
+def slider_box(page: Any, label: str) -> Any:
+    """The number box beside the slider labelled `label`."""
+    return slider_for_label(page, label).locator("xpath=..").locator("input:not([type=hidden])").first
