@@ -13,6 +13,9 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("serve", "serve"),
     ("check", "check"),
     ("fk", "fk"),
+    ("import-matlab", "import_matlab"),
+    ("export", "export"),
+    ("traj", "traj"),
 )
 
 

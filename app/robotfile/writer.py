@@ -198,14 +198,20 @@ def atomic_write_text(
 
     overwrite=False refuses (FileExistsError) when the path exists, without a race (a hard link, which fails if the
     name is taken). A replaced file keeps its permission bits; a new one gets 0o666 minus the umask. Returns the path.
+    Newlines are written as given (no platform translation).
     """
+    return atomic_write_bytes(path, text.encode(encoding), overwrite=overwrite)
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *, overwrite: bool = True) -> Path:
+    """Write bytes to path atomically, with the guarantees of atomic_write_text (which calls this). Returns the path."""
     target = Path(path)
     folder = target.parent if str(target.parent) else Path(".")
     fd, tmp_name = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.", suffix=".tmp")
     tmp = Path(tmp_name)
     try:
-        with os.fdopen(fd, "w", encoding=encoding, newline="") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
         try:

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from typing import Any
 
 import msgspec
+import numpy as np
 import viser
 import websockets
 import zstandard
@@ -28,6 +29,11 @@ class WireClient:
         self.position_times: dict[str, float] = {}
         self.gui: dict[str, dict[str, Any]] = {}  # uuid -> latest props (label, value, ...)
         self.types: dict[str, int] = {}
+        # point cloud nodes: name -> points (N, 3) as sent (float16 or float32), kept while the node exists
+        self.point_clouds: dict[str, Any] = {}
+        self.downloads: dict[str, bytes] = {}  # finished file downloads: filename -> content
+        self._transfers: dict[str, dict[str, Any]] = {}
+        self.nodes: dict[str, dict[str, Any]] = {}  # scene node name -> its creation message (type, owner, props)
         self.errors: list[BaseException] = []
         self._cond = threading.Condition()
         self._loop = asyncio.new_event_loop()
@@ -49,14 +55,25 @@ class WireClient:
         """What a browser sends when a widget changes."""
         self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})
 
+    def drag(self, name: str, wxyz: tuple[float, ...], position: tuple[float, ...]) -> None:
+        """What a browser sends while the user drags a transform gizmo (start, one update, end)."""
+        owner = self.nodes.get(name, {}).get("owner", "")
+        self.send({"type": "TransformControlsDragStartMessage", "name": name, "owner": owner})
+        self.send({"type": "TransformControlsUpdateMessage", "name": name, "wxyz": tuple(map(float, wxyz)),
+                   "position": tuple(map(float, position)), "owner": owner})
+        self.send({"type": "TransformControlsDragEndMessage", "name": name, "owner": owner})
+
     def click(self, uuid: str, value: Any = None) -> None:
         """A button (or button-group option) press."""
         self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value if value is not None else True}})
 
     # --- reading ----------------------------------------------------------------------------------------------
     def find_gui(self, label_prefix: str) -> str:
-        """uuid of the first GUI component whose label starts with label_prefix."""
+        """uuid of the GUI component labelled exactly label_prefix, else of the first whose label starts with it."""
         with self._cond:
+            for uuid, props in self.gui.items():
+                if props.get("label") == label_prefix:
+                    return uuid
             for uuid, props in self.gui.items():
                 label = props.get("label")
                 if isinstance(label, str) and label.startswith(label_prefix):
@@ -112,11 +129,18 @@ class WireClient:
         n_raw = int.from_bytes(raw[0:8], "little")
         n_comp = int.from_bytes(raw[8:16], "little")
         payload = msgspec.msgpack.decode(dctx.decompress(raw[16 : 16 + n_comp], max_output_size=n_raw))
+        buffers = _binary_buffers(raw, 16 + n_comp, payload.get("binaryBufferLengths", ()))
         now = time.perf_counter()
         with self._cond:
             for m in payload["messages"]:
                 kind = m.get("type", "")
                 self.types[kind] = self.types.get(kind, 0) + 1
+                if "name" in m and "props" in m and kind.endswith("Message") and not kind.startswith("Gui"):
+                    self.nodes[m["name"]] = m
+                    if "position" in m["props"]:
+                        self.positions[m["name"]] = tuple(m["props"]["position"])
+                elif kind == "RemoveSceneNodeMessage":
+                    self.nodes.pop(m.get("name"), None)
                 if kind == "SetPositionMessage":
                     self.positions[m["name"]] = tuple(m["position"])
                     self.position_times[m["name"]] = now
@@ -128,4 +152,37 @@ class WireClient:
                     self.gui[m["uuid"]].update(m["updates"])
                 elif kind == "GuiRemoveMessage":
                     self.gui.pop(m.get("uuid"), None)
+                elif kind == "PointCloudMessage":
+                    self.point_clouds[m["name"]] = _array(m["props"]["points"], buffers)
+                elif kind == "SceneNodeUpdateMessage" and "points" in m.get("updates", {}):
+                    self.point_clouds[m["name"]] = _array(m["updates"]["points"], buffers)
+                elif kind == "RemoveSceneNodeMessage":
+                    self.point_clouds.pop(m["name"], None)
+                elif kind == "FileTransferStartDownload":
+                    self._transfers[m["transfer_uuid"]] = {"filename": m["filename"], "count": m["part_count"],
+                                                           "parts": {}}
+                elif kind == "FileTransferPart" and m.get("transfer_uuid") in self._transfers:
+                    t = self._transfers[m["transfer_uuid"]]
+                    t["parts"][m["part_index"]] = bytes(m["content"])
+                    if len(t["parts"]) == t["count"]:
+                        self.downloads[t["filename"]] = b"".join(t["parts"][i] for i in range(t["count"]))
+                        del self._transfers[m["transfer_uuid"]]
             self._cond.notify_all()
+
+
+def _binary_buffers(raw: bytes, offset: int, lengths: Any) -> list[memoryview]:
+    """The raw numpy buffers after the msgpack part of a frame, each 8-byte aligned from the frame start."""
+    out, view = [], memoryview(raw)
+    for n in lengths:
+        offset += (8 - offset % 8) % 8
+        out.append(view[offset : offset + int(n)])
+        offset += int(n)
+    return out
+
+
+def _array(placeholder: Any, buffers: list[memoryview]) -> Any:
+    """An (N, 3) array from viser's {"__binary_index": i, "dtype": ...} placeholder."""
+    if isinstance(placeholder, dict) and "__binary_index" in placeholder:
+        a = np.frombuffer(buffers[placeholder["__binary_index"]], dtype=np.dtype(placeholder["dtype"]))
+        return a.reshape(-1, 3).copy()
+    return np.frombuffer(bytes(placeholder), dtype=np.float16).reshape(-1, 3).copy()

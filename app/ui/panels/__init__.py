@@ -2,18 +2,19 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from .base import Panel
+from .jog import JogPanel
 from .picker import PickerPanel
+from .playback import PlaybackPanel
+from .program import ProgramPanel
 from .readout import ReadoutPanel
 from .teach import TeachPanel
 from .view import ViewPanel
-
-if TYPE_CHECKING:
-    pass
+from .workspace import WorkspacePanel
 
 # Order of the folders in the control panel.
-PANELS: tuple[type[Panel], ...] = (PickerPanel, TeachPanel, ReadoutPanel, ViewPanel)
+PANELS: tuple[type[Panel], ...] = (
+    PickerPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel, WorkspacePanel
+)
 
 __all__ = ["PANELS", "Panel"]

@@ -1,0 +1,58 @@
+"""`pendant traj FILE PROGRAM`: plan a teach program headless and write the sampled trajectory as CSV."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import pick_robot
+
+
+def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        name,
+        help="run a teach program headless and write its trajectory as CSV",
+        description="Plan PROGRAM (a *.program.yaml file) for the robot in FILE and write one CSV row per sample: "
+        "t [s], q, qd, qdd per joint and the tool's x y z and roll pitch yaw, all in the robot file's units. "
+        "The program starts at its 'start' waypoint (else at the robot's home).",
+    )
+    p.add_argument("file", metavar="FILE", help="robot or scene file the program is for")
+    p.add_argument("program", metavar="PROGRAM", help="program file (*.program.yaml)")
+    p.add_argument("--robot", help="robot name, for a scene file with several robots")
+    p.add_argument("--steps", type=int, metavar="N", help="samples per move (e.g. 100, as the seed); default: --rate")
+    p.add_argument("--rate", type=float, default=None, metavar="HZ", help="samples per second (default 50)")
+    p.add_argument("--csv", metavar="OUT", help="write the CSV here (default: standard output)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from app.robotfile.plan import DEFAULT_RATE, plan, trajectory_csv
+    from app.robotfile.program import program_from_yaml
+    from app.robotfile.loader import read_text
+    from app.robotfile.writer import atomic_write_text
+
+    if args.steps is not None and args.steps < 2:
+        print("pendant traj: --steps must be at least 2", file=sys.stderr)
+        return 2
+    rate = DEFAULT_RATE if args.rate is None else args.rate
+    try:
+        robot, q_file = pick_robot(args.file, args.robot)
+        program = program_from_yaml(read_text(args.program), robot, args.program, robot_file=Path(args.file).name)
+        q0 = program.waypoint(program.start).q if program.start else robot.from_file_units(q_file)
+        traj = plan(robot, program, q0, rate=rate, steps=args.steps)
+        text = trajectory_csv(robot, traj)
+        if args.csv:
+            atomic_write_text(args.csv, text)
+        else:
+            sys.stdout.write(text)
+    except (ValueError, OSError) as e:
+        print(f"pendant traj: {e}", file=sys.stderr)
+        return 1
+    if args.csv:
+        print(
+            f"{program.name}: {len(program.moves)} moves, {traj.t.shape[0]} samples, {traj.duration:.3f} s "
+            f"-> {args.csv}"
+        )
+    return 0

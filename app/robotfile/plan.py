@@ -1,0 +1,331 @@
+"""Planning a teach program into a sampled trajectory, playback timelines (programs and scene motions), and CSV.
+
+plan(robot, program, q_start) samples each move in turn, starting where the previous one ended:
+- MoveJ: jtraj (quintic), trapezoidal or linear in joint space. With `speed` p [%], the duration is set so that the
+  slowest joint peaks at p · qd_max: T = max_j |Δq_j| · k / (p · qd_max_j), where k is the profile's peak velocity
+  over its mean (quintic 1.875 = dq/dτ at τ = ½ of the toolbox's jtraj, trapezoidal 1.5 for lspb's default
+  V = 1.5 Δ / T, linear 1).
+- MoveL: a straight tool line (ctraj, trapezoidal path fraction, so k = 1.5) from the tool pose where the move starts
+  to the waypoint's tool pose, turned into joint values by cartesian_path; with `speed` p the duration is
+  T = 1.5 · max(distance / (p · v_max), angle / (p · w_max)). qd and qdd are finite differences of the solved q.
+  A sample the robot cannot reach is a PlanError naming the move (and its line in the program file), the sample and
+  why.
+- dwell: the robot holds its pose for that long after the move.
+Samples are taken at `rate` (default 50 Hz) or, with steps=N, at N samples a move (the seed's "100 steps").
+
+All values are SI (s, rad, m); the CSV writer converts to the robot file's units at the edge.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from app.kinematics import Robot, cartesian_path, ctraj, fk, jtraj, linear, trapezoidal
+from app.kinematics.chain import Array
+from app.kinematics.transforms import matrix_to_rpy, rotation_log
+
+from .program import Move, Program
+
+DEFAULT_RATE = 50.0  # Hz: samples per second of a planned program
+MAX_SAMPLES = 200_000  # a program longer than ~1 h at 50 Hz is refused rather than allocated
+PEAK_FACTOR: dict[str, float] = {"quintic": 1.875, "trapezoidal": 1.5, "linear": 1.0}
+CARTESIAN_PEAK_FACTOR = 1.5  # ctraj's path fraction is lspb(0, 1) with the default V = 1.5 / T
+
+LoopMode = Literal["none", "loop", "pingpong"]
+
+
+class PlanError(ValueError):
+    """A move that cannot be planned: move_index (0-based), sample_index (None when not a sampling problem), line
+    (of the move in its program file, or None) and the reason."""
+
+    def __init__(
+        self, message: str, *, move_index: int, sample_index: int | None = None, line: int | None = None,
+        file: str | None = None,
+    ) -> None:
+        self.move_index = move_index
+        self.sample_index = sample_index
+        self.line = line
+        self.file = file
+        where = f"{file}:{line}: " if file and line else ""
+        super().__init__(where + message)
+
+
+@dataclass(frozen=True)
+class Segment:
+    """Move `index` of the program: motion from t0 to t1 [s], then the dwell until t_end; samples i0 .. i1 (inclusive)
+    of the trajectory belong to it."""
+
+    index: int
+    kind: str
+    to: str
+    t0: float
+    t1: float
+    t_end: float
+    i0: int
+    i1: int
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A sampled trajectory of one robot. t: (M,) [s] from 0, non-decreasing; q, qd, qdd: (M, n) [rad | m, /s, /s²];
+    segments: one per move; markers: (time [s], waypoint name) where each move arrives."""
+
+    t: Array
+    q: Array
+    qd: Array
+    qdd: Array
+    segments: tuple[Segment, ...] = ()
+    markers: tuple[tuple[float, str], ...] = ()
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    def at(self, t: float) -> Array:
+        """q (n,) at time t [s], linearly interpolated between samples, clamped to [0, duration]."""
+        return interpolate(self.t, self.q, t)
+
+
+def interpolate(times: Array, q: Array, t: float) -> Array:
+    """q (M, n) sampled at times (M,) -> the value (n,) at t, linear between samples, clamped at the ends."""
+    if t <= times[0]:
+        return q[0].copy()
+    if t >= times[-1]:
+        return q[-1].copy()
+    k = int(np.searchsorted(times, t, side="right"))
+    t0, t1 = times[k - 1], times[k]
+    w = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
+    return np.asarray(q[k - 1] + w * (q[k] - q[k - 1]), dtype=np.float64)
+
+
+# --- durations -------------------------------------------------------------------------------------------------------
+def movej_duration(robot: Robot, q0: Array, q1: Array, speed_pct: float, profile: str) -> float:
+    """Seconds for a MoveJ at speed_pct [%] of qd_max, the slowest joint peaking at that speed (0 when no joint moves)."""
+    frac = speed_pct / 100.0
+    times = np.abs(np.asarray(q1) - np.asarray(q0)) * PEAK_FACTOR[profile] / (frac * robot.qd_max)
+    return float(np.max(times)) if times.size else 0.0
+
+
+def movel_duration(robot: Robot, T0: Array, T1: Array, speed_pct: float) -> float:
+    """Seconds for a MoveL at speed_pct [%] of v_max (translation) and w_max (rotation), whichever is slower."""
+    frac = speed_pct / 100.0
+    dist = float(np.linalg.norm(T1[:3, 3] - T0[:3, 3]))
+    angle = float(np.linalg.norm(rotation_log(T1[:3, :3] @ T0[:3, :3].T)))
+    return CARTESIAN_PEAK_FACTOR * max(dist / (frac * robot.v_max), angle / (frac * robot.w_max))
+
+
+def _times(T: float, rate: float, steps: int | None) -> Array:
+    count = steps if steps is not None else max(2, math.ceil(T * rate - 1e-9) + 1)
+    if count > MAX_SAMPLES:
+        raise ValueError(f"{count} samples for one move; at most {MAX_SAMPLES} (lower the rate or shorten the move)")
+    return np.linspace(0.0, T, count)
+
+
+# --- plan ------------------------------------------------------------------------------------------------------------
+def plan(
+    robot: Robot, program: Program, q_start: Array, rate: float = DEFAULT_RATE, steps: int | None = None
+) -> Trajectory:
+    """Sample the program's moves from q_start (n,) [rad | m]; see the module docstring for timing and profiles.
+
+    rate [Hz] or steps (samples per move, >= 2). Raises PlanError when a move cannot be planned (a MoveL through a
+    pose out of reach or past a joint limit)."""
+    if not (math.isfinite(rate) and rate > 0):
+        raise ValueError(f"rate must be a positive number of samples per second, got {rate}")
+    if steps is not None and steps < 2:
+        raise ValueError(f"steps must be at least 2, got {steps}")
+    q = np.asarray(q_start, dtype=np.float64)
+    if q.shape != (robot.n,) or not np.all(np.isfinite(q)):
+        raise ValueError(f"q_start must be {robot.n} finite joint values")
+    t_parts: list[Array] = []
+    q_parts: list[Array] = []
+    qd_parts: list[Array] = []
+    qdd_parts: list[Array] = []
+    segments: list[Segment] = []
+    markers: list[tuple[float, str]] = []
+    t_now, count = 0.0, 0
+
+    def add(t: Array, qs: Array, qds: Array, qdds: Array) -> None:
+        nonlocal count
+        # a move's first sample repeats where the previous one ended: only the very first sample is kept
+        k0 = 0 if count == 0 else 1
+        t_parts.append(t_now + t[k0:])
+        q_parts.append(qs[k0:])
+        qd_parts.append(qds[k0:])
+        qdd_parts.append(qdds[k0:])
+        count += t.shape[0] - k0
+
+    for i, move in enumerate(program.moves):
+        target = program.waypoint(move.to).q
+        i0, t_begin = max(count - 1, 0), t_now
+        ts, qs, qds, qdds = _sample_move(robot, program, i, move, q, target, rate, steps)
+        if ts.shape[0] > 1:
+            add(ts, qs, qds, qdds)
+            t_now += float(ts[-1])
+            q = qs[-1].copy()
+        t1 = t_now
+        markers.append((t1, move.to))
+        if move.dwell > 0:
+            k = min(max(1, math.ceil(move.dwell * rate - 1e-9)), MAX_SAMPLES)
+            hold = np.repeat(q[None], k + 1, axis=0)
+            add(move.dwell * np.arange(k + 1) / k, hold, np.zeros_like(hold), np.zeros_like(hold))
+            t_now += move.dwell
+        if count > MAX_SAMPLES:
+            raise PlanError(f"the program has more than {MAX_SAMPLES} samples", move_index=i, line=move.line,
+                            file=program.source)
+        segments.append(Segment(i, move.kind, move.to, t_begin, t1, t_now, i0, max(count - 1, 0)))
+    if count == 0:  # nothing moves: the start pose alone
+        add(np.zeros(1), q[None].copy(), np.zeros((1, robot.n)), np.zeros((1, robot.n)))
+    return Trajectory(
+        t=np.concatenate(t_parts),
+        q=np.concatenate(q_parts),
+        qd=np.concatenate(qd_parts),
+        qdd=np.concatenate(qdd_parts),
+        segments=tuple(segments),
+        markers=tuple(markers),
+    )
+
+
+def _sample_move(
+    robot: Robot, program: Program, i: int, move: Move, q0: Array, q1: Array, rate: float, steps: int | None
+) -> tuple[Array, Array, Array, Array]:
+    """(t (k,), q, qd, qdd (k, n)) of one move from q0, t from 0; k = 1 when there is nothing to do."""
+    n = robot.n
+    if move.kind == "MoveJ":
+        if move.duration is not None:
+            T = move.duration
+        else:
+            assert move.speed_pct is not None
+            T = movej_duration(robot, q0, q1, move.speed_pct, move.profile)
+        if T <= 0:
+            return np.zeros(1), q0[None].copy(), np.zeros((1, n)), np.zeros((1, n))
+        t = _times(T, rate, steps)
+        fn = {"quintic": jtraj, "trapezoidal": trapezoidal, "linear": linear}[move.profile]
+        q, qd, qdd = fn(q0, q1, t)
+        return t, q, qd, qdd
+    # MoveL
+    T0, T1 = fk(robot, q0), fk(robot, q1)
+    if move.duration is not None:
+        T = move.duration
+    else:
+        assert move.speed_pct is not None
+        T = movel_duration(robot, T0, T1, move.speed_pct)
+    if T <= 0:
+        return np.zeros(1), q0[None].copy(), np.zeros((1, n)), np.zeros((1, n))
+    t = _times(T, rate, steps)
+    poses = ctraj(T0, T1, t)
+    path = cartesian_path(robot, poses, q0)
+    if not path.success:
+        k = path.failed_index
+        at = f" (t = {t[k]:.3g} s)" if k is not None else ""
+        raise PlanError(
+            f"move {i + 1} (MoveL to {move.to}): {path.reason}{at}",
+            move_index=i, sample_index=k, line=move.line, file=program.source,
+        )
+    q = path.q
+    qd = np.gradient(q, t, axis=0)
+    qdd = np.gradient(qd, t, axis=0)
+    qd[0] = qd[-1] = 0.0  # the trapezoidal path fraction starts and ends at rest
+    return t, q, qd, qdd
+
+
+# --- playback timelines ----------------------------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class Timeline:
+    """What playback plays: times t (M,) [s] from 0 and, for each robot of the scene, its q (M, n_i) [rad | m] or None
+    (that robot does not move). mode: "none" plays once, "loop" restarts, "pingpong" runs forward then back (one
+    period is then twice the duration, so the motion never snaps back)."""
+
+    t: Array
+    q: tuple[Array | None, ...]
+    mode: LoopMode = "none"
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    @property
+    def period(self) -> float:
+        """[s] of one pass of the playhead: the duration, twice it for pingpong."""
+        return 2.0 * self.duration if self.mode == "pingpong" else self.duration
+
+    def phase(self, position: float) -> float:
+        """Time into the samples for a playhead position [s] in [0, period]: pingpong runs back after the middle."""
+        if self.mode == "pingpong" and position > self.duration:
+            return max(0.0, 2.0 * self.duration - position)
+        return min(max(position, 0.0), self.duration)
+
+    def at(self, position: float, current: Sequence[Array]) -> list[Array]:
+        """Every robot's q at a playhead position; robots without samples keep `current`."""
+        s = self.phase(position)
+        return [np.array(c, dtype=np.float64) if q is None else interpolate(self.t, q, s) for q, c in zip(self.q, current)]
+
+
+def program_timeline(traj: Trajectory, robot_index: int, n_robots: int) -> Timeline:
+    """A program's trajectory played on robot `robot_index` of a scene of n_robots."""
+    qs: list[Array | None] = [None] * n_robots
+    qs[robot_index] = traj.q
+    return Timeline(traj.t, tuple(qs), "none")
+
+
+def motion_timeline(times: Array, q_by_robot: Sequence[Array | None], mode: LoopMode) -> Timeline:
+    """A scene motion (Scene.motions) as a timeline; a single frame is held for a moment so it has a duration."""
+    t = np.asarray(times, dtype=np.float64)
+    qs = tuple(None if q is None else np.asarray(q, dtype=np.float64) for q in q_by_robot)
+    if t.shape[0] == 1:
+        t = np.array([0.0, 0.1])
+        qs = tuple(None if q is None else np.repeat(q, 2, axis=0) for q in qs)
+    return Timeline(t, qs, mode)
+
+
+# --- CSV -------------------------------------------------------------------------------------------------------------
+def _unit(u: str) -> str:
+    return "deg" if u == "deg" else u
+
+
+def trajectory_csv(robot: Robot, traj: Trajectory) -> str:
+    """The trajectory as CSV in the robot file's units: t [s], q, qd, qdd per joint, tool x y z and roll pitch yaw."""
+    L, A = robot.units.length, robot.units.angle
+    ju = [_unit(A) if r else L for r in robot.is_revolute]
+    names = [nm or f"q{j + 1}" for j, nm in enumerate(robot.joint_names)]
+    header = ["t_s"]
+    header += [f"q_{nm}_{u}" for nm, u in zip(names, ju)]
+    header += [f"qd_{nm}_{u}_per_s" for nm, u in zip(names, ju)]
+    header += [f"qdd_{nm}_{u}_per_s2" for nm, u in zip(names, ju)]
+    header += [f"x_{L}", f"y_{L}", f"z_{L}", f"roll_{A}", f"pitch_{A}", f"yaw_{A}"]
+    T = fk(robot, traj.q)
+    T = T[None] if T.ndim == 2 else T
+    xyz = T[:, :3, 3] / robot.units.length_scale
+    rpy = matrix_to_rpy(T) / robot.units.angle_scale
+    cols = np.column_stack([
+        traj.t,
+        robot.to_file_units(traj.q),
+        robot.to_file_units(traj.qd),
+        robot.to_file_units(traj.qdd),
+        xyz,
+        rpy,
+    ])
+    lines = [",".join(header)]
+    cols = cols + 0.0  # no '-0' in the text
+    lines += [",".join(f"{v:.9g}" for v in row) for row in cols]
+    return "\n".join(lines) + "\n"
+
+
+__all__ = [
+    "DEFAULT_RATE",
+    "PlanError",
+    "Segment",
+    "Timeline",
+    "Trajectory",
+    "interpolate",
+    "motion_timeline",
+    "movej_duration",
+    "movel_duration",
+    "plan",
+    "program_timeline",
+    "trajectory_csv",
+]

@@ -1,0 +1,550 @@
+"""The playback panel: play / pause / stop a program or a scene motion in real time, scrub, speed, loop; the tool
+trail and waypoint frames; q, qd, qdd plots with a playhead; CSV and animated-GIF downloads.
+
+Pacing is wall-clock: the playhead is anchor + (clock() − clock at anchor) · speed, so a slow tab skips frames rather
+than slowing the robot down. The clock is injectable (tests advance a fake one); a worker thread per tab ticks at
+~30 Hz while playing, moves the robot with session.set_all and moves the timeline slider. It stops when the tab
+closes. Planning and sampling come from app.robotfile.plan; this module only drives widgets and the scene.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import viser
+
+from app.kinematics import Robot, fk
+from app.kinematics.transforms import matrix_to_quat
+from app.robotfile.plan import (
+    PlanError,
+    Timeline,
+    Trajectory,
+    motion_timeline,
+    plan,
+    program_timeline,
+    trajectory_csv,
+)
+from app.robotfile.program import safe_file_name
+
+from ..state import Snapshot
+from .base import Panel, finite_in, option_key
+from .program import ROBOT, program_doc
+
+Clock = Callable[[], float]
+FRAME_S = 1 / 30  # worker tick while playing [s]
+PLOT_POINTS = 400  # samples sent to each plot
+PLOT_CURSOR_S = 0.1  # the plots' playhead moves at most this often [s of clock]
+SPEED_RANGE = (0.1, 4.0)
+GIF_SIZE_RANGE = (64, 1024)
+GIF_FPS_RANGE = (1, 30)
+MAX_GIF_FRAMES = 300
+GIF_RENDER_TIMEOUT = 20.0  # s to wait for one frame from the browser
+STATE_KEY = "playback"
+SERIES_COLORS = ("#0072b2", "#e69f00", "#009e73", "#cc79a7", "#56b4e9", "#d55e00", "#f0e442", "#000000")
+
+
+class Player:
+    """The playhead over a timeline of `period` seconds, paced by `clock` (no threads, no GUI)."""
+
+    def __init__(self, period: float, clock: Clock = time.monotonic) -> None:
+        self.period = max(float(period), 0.0)
+        self.clock = clock
+        self.speed = 1.0
+        self.loop = False
+        self.playing = False
+        self._pos = 0.0
+        self._anchor = clock()
+
+    def position(self) -> float:
+        """The playhead [s] in [0, period]; a finished one-shot playback stops at the end."""
+        if not self.playing:
+            return self._pos
+        p = self._pos + (self.clock() - self._anchor) * self.speed
+        if p >= self.period:
+            if self.loop and self.period > 0:
+                p = math.fmod(p, self.period)
+            else:
+                p = self.period
+                self.playing = False
+                self._pos = p
+        return p
+
+    def _reanchor(self) -> None:
+        self._pos = self.position()
+        self._anchor = self.clock()
+
+    def play(self) -> None:
+        if self.playing:
+            return
+        if self._pos >= self.period:
+            self._pos = 0.0
+        self._anchor = self.clock()
+        self.playing = True
+
+    def pause(self) -> None:
+        self._reanchor()
+        self.playing = False
+
+    def stop(self) -> None:
+        self.playing = False
+        self._pos = 0.0
+
+    def seek(self, position: float) -> None:
+        self._reanchor()
+        self._pos = min(max(float(position), 0.0), self.period)
+
+    def set_speed(self, speed: float) -> None:
+        self._reanchor()
+        self.speed = min(max(float(speed), SPEED_RANGE[0]), SPEED_RANGE[1])
+
+
+@dataclass
+class Source:
+    """What is loaded: the timeline, the program trajectory (None for a motion) and a label for file names."""
+
+    key: str
+    timeline: Timeline
+    traj: Trajectory | None
+    robot_index: int | None
+    name: str
+
+
+class PlaybackPanel(Panel):
+    clock: Clock = staticmethod(time.monotonic)  # type: ignore[assignment]  # tests set a fake clock per panel
+
+    def build(self, snap: Snapshot) -> None:
+        self._lock = threading.RLock()
+        self._stop = threading.Event()
+        self._worker: threading.Thread | None = None
+        self._gif_thread: threading.Thread | None = None
+        self.source: Source | None = None
+        self.player: Player | None = None
+        self.last_gif: bytes | None = None
+        self.last_csv: str | None = None
+        self._slider_set = -1.0
+        self._cursor_at = -math.inf
+        self.plots: list[viser.GuiUplotHandle] = []
+        self.scene = snap.scene
+        if snap.scene is None or not snap.scene.robots:
+            return
+        tr, gui = self.tr, self.gui
+        self.source_options: dict[str, str] = {tr("playback.program"): "program"}
+        for m in snap.scene.motions:
+            self.source_options[tr("playback.motion", name=m.name)] = f"motion:{m.name}"
+        saved = self.session.panel_state.get(STATE_KEY)
+        saved_key = saved.get("source") if isinstance(saved, dict) else None
+        default = saved_key if saved_key in self.source_options.values() else (
+            f"motion:{snap.scene.motions[0].name}" if snap.scene.motions else "program")
+        label = next(lab for lab, k in self.source_options.items() if k == default)
+        self.transport = {tr("playback.play"): "play", tr("playback.pause"): "pause", tr("playback.stop"): "stop"}
+        self.folder = gui.add_folder(tr("playback.title"))
+        with self.folder:
+            self.source_dd = gui.add_dropdown(tr("playback.source"), list(self.source_options), initial_value=label)
+            self.source_dd.on_update(self._on_source)
+            self.buttons = gui.add_button_group(tr("playback.transport"), list(self.transport))
+            self.buttons.on_click(self._on_transport)
+            self.timeline = gui.add_slider(tr("playback.time"), min=0.0, max=1.0, step=0.01, initial_value=0.0)
+            self.timeline.on_update(self._on_scrub)
+            self.speed = gui.add_slider(tr("playback.speed"), min=SPEED_RANGE[0], max=SPEED_RANGE[1], step=0.1,
+                                        initial_value=1.0)
+            self.speed.on_update(self._on_speed)
+            self.loop = gui.add_checkbox(tr("playback.loop"), False)
+            self.loop.on_update(self._on_loop)
+            self.trail = gui.add_checkbox(tr("playback.trail"), True, hint=tr("playback.trail_hint"))
+            self.trail.on_update(lambda _e: self._draw_trail())
+            self.status = gui.add_markdown("")
+            self.plot_folder = gui.add_folder(tr("playback.plots"), expand_by_default=False)
+            with gui.add_folder(tr("playback.export"), expand_by_default=False):
+                gui.add_button(tr("playback.csv")).on_click(self._on_csv)
+                self.gif_w = gui.add_number(tr("playback.gif_width"), 480, min=GIF_SIZE_RANGE[0],
+                                            max=GIF_SIZE_RANGE[1], step=1)
+                self.gif_h = gui.add_number(tr("playback.gif_height"), 360, min=GIF_SIZE_RANGE[0],
+                                            max=GIF_SIZE_RANGE[1], step=1)
+                self.gif_fps = gui.add_number(tr("playback.gif_fps"), 10, min=GIF_FPS_RANGE[0], max=GIF_FPS_RANGE[1],
+                                              step=1)
+                gui.add_button(tr("playback.gif")).on_click(self._on_gif)
+                self.progress = gui.add_progress_bar(0.0, visible=False)
+        position = float(saved.get("position", 0.0)) if isinstance(saved, dict) else 0.0
+        self.load_source(default, move=False)
+        if self.player is not None and position > 0:  # a language switch: stay where the playhead was
+            self.player.seek(position)
+            self._slider_set = round(min(self.player.position(), self.timeline.max), 6)
+            self.timeline.value = self._slider_set
+            state = self.session.panel_state.get(STATE_KEY)
+            if isinstance(state, dict):
+                state["position"] = position
+
+    # --- sources ----------------------------------------------------------------------------------------------------
+    def _robot_file(self) -> str:
+        entry = self.session.server.library.get(self.session.snapshot.key or "")
+        return entry.path.name if entry is not None else (self.session.snapshot.key or "robot.yaml")
+
+    def load_source(self, key: str, move: bool = True) -> bool:
+        """Plan (a program) or sample (a motion) and show it: timeline range, plots, trail; move=True puts the robots
+        at its start (not while the tab is being built: that would re-enter the build). False on an error."""
+        scene = self.scene
+        if scene is None:
+            return False
+        self._stop.set()
+        self.session.panel_state[STATE_KEY] = {"source": key, "position": 0.0}
+        current = [np.array(q) for q in self.session.state.snapshot().q]
+        src: Source | None = None
+        if key == "program":
+            robot = scene.robots[ROBOT].robot
+            doc = program_doc(self.session)
+            program = doc.program(self._robot_file(), robot)
+            self._doc_version = doc.version
+            if not program.moves:
+                self._status("playback.empty")
+                self.source = None
+                self._clear_views()
+                return False
+            q0 = program.waypoint(program.start).q if program.start else current[ROBOT]
+            try:
+                traj = plan(robot, program, q0)
+            except (PlanError, ValueError) as e:
+                self.status.content = "⚠ " + html.escape(str(e))
+                self.source = None
+                self._clear_views()
+                return False
+            src = Source(key, program_timeline(traj, ROBOT, len(scene.robots)), traj, ROBOT, program.name)
+        elif key.startswith("motion:"):
+            try:
+                m = scene.motion(key.removeprefix("motion:"))
+            except KeyError:
+                return False
+            qs = [m.q.get(r.name) for r in scene.robots]
+            src = Source(key, motion_timeline(m.times, qs, m.loop), None, None, m.name)
+        if src is None:
+            return False
+        with self._lock:
+            self.source = src
+            self.player = Player(src.timeline.period, lambda: self.clock())
+            self.player.loop = src.timeline.mode != "none"
+            self.player.set_speed(finite_in(self.speed.value, *SPEED_RANGE) or 1.0)
+        self.loop.value = self.player.loop
+        self.timeline.max = max(src.timeline.period, 0.01)
+        self._status("playback.loaded", name=src.name, seconds=f"{src.timeline.period:.2f}")
+        self._draw_trail()
+        self._build_plots()
+        if move:
+            self._show(0.0)
+        return True
+
+    def _status(self, key: str, **params: object) -> None:
+        self.status.content = html.escape(self.tr(key, **params))
+
+    # --- transport --------------------------------------------------------------------------------------------------
+    def play(self) -> None:
+        with self._lock:
+            if self.source is None or (self.source.key == "program" and
+                                       program_doc(self.session).version != getattr(self, "_doc_version", -1)):
+                key = self.source.key if self.source is not None else option_key(self.source_dd.value,
+                                                                                 self.source_options)
+                if key is None or not self.load_source(key):
+                    return
+            assert self.player is not None
+            self.player.play()
+            if self._worker is None or not self._worker.is_alive() or self._stop.is_set():
+                self._stop = threading.Event()
+                self._worker = threading.Thread(target=self._run, args=(self._stop,), daemon=True,
+                                                name=f"pendant-playback-{self.session.client.client_id}")
+                self._worker.start()
+
+    def pause(self) -> None:
+        with self._lock:
+            if self.player is not None:
+                self.player.pause()
+                self._show(self.player.position())
+
+    def stop(self) -> None:
+        with self._lock:
+            self._stop.set()
+            if self.player is not None:
+                self.player.stop()
+                self._show(0.0)
+
+    def seek(self, position: float) -> None:
+        with self._lock:
+            if self.player is None:
+                return
+            self.player.seek(position)
+            self._show(self.player.position())
+
+    def _run(self, stop: threading.Event) -> None:
+        """The worker: while playing, show the playhead; ends on pause, stop, the end, or the tab closing."""
+        while not stop.is_set():
+            with self._lock:
+                player = self.player
+                if player is None or stop.is_set():
+                    return
+                p = player.position()
+                playing = player.playing
+                self._show(p)
+            if not playing:
+                return
+            stop.wait(FRAME_S)
+
+    def _show(self, position: float) -> None:
+        """Move the robots to the playhead, the slider and (throttled) the plots' cursor."""
+        src = self.source
+        if src is None:
+            return
+        current = self.session.state.snapshot().q
+        self.session.set_all(src.timeline.at(position, current))
+        state = self.session.panel_state.get(STATE_KEY)
+        if isinstance(state, dict):
+            state["position"] = position
+        v = round(min(position, self.timeline.max), 6)
+        if abs(self.timeline.value - v) > 1e-9:
+            self._slider_set = v
+            self.timeline.value = v
+        now = self.clock()
+        playing = self.player is not None and self.player.playing
+        if not playing or now - self._cursor_at >= PLOT_CURSOR_S:
+            self._cursor_at = now
+            self._move_cursor(src.timeline.phase(position))
+
+    # --- browser events ---------------------------------------------------------------------------------------------
+    def _on_source(self, event: viser.GuiEvent) -> None:
+        key = option_key(self.source_dd.value, self.source_options)
+        if key is None:
+            return
+        with self._lock:
+            self.load_source(key)
+
+    def _on_transport(self, event: viser.GuiEvent) -> None:
+        action = option_key(event.target.value, self.transport)
+        if action == "play":
+            self.play()
+        elif action == "pause":
+            self.pause()
+        elif action == "stop":
+            self.stop()
+
+    def _on_scrub(self, event: viser.GuiEvent) -> None:
+        v = finite_in(self.timeline.value, 0.0, self.timeline.max)
+        if v is None or abs(v - self._slider_set) <= 1e-9:  # our own update echoing back
+            return
+        with self._lock:
+            if self.player is not None:
+                self.player.seek(v)
+                self._show(self.player.position())
+
+    def _on_speed(self, event: viser.GuiEvent) -> None:
+        v = finite_in(self.speed.value, *SPEED_RANGE)
+        if v is None:
+            self.speed.value = 1.0
+            return
+        with self._lock:
+            if self.player is not None:
+                self.player.set_speed(v)
+
+    def _on_loop(self, event: viser.GuiEvent) -> None:
+        with self._lock:
+            if self.player is not None:
+                self.player.loop = self.loop.value is True
+
+    # --- trail and plots --------------------------------------------------------------------------------------------
+    def _clear_views(self) -> None:
+        api = self.session.client.scene
+        api.add_frame("/pendant/playback", show_axes=False)  # replaces (and so removes) the old trail and frames
+        for p in self.plots:
+            p.remove()
+        self.plots = []
+
+    def _draw_trail(self) -> None:
+        view, src, scene = self.session.view, self.source, self.scene
+        api = self.session.client.scene
+        api.add_frame("/pendant/playback", show_axes=False)
+        if view is None or src is None or scene is None or self.trail.value is not True:
+            return
+        size = view.size
+        for i, q in enumerate(src.timeline.q):
+            if q is None:
+                continue
+            robot = scene.robots[i].robot
+            P = fk(robot, q)[:, :3, 3].astype(np.float32)
+            if P.shape[0] >= 2:
+                seg = np.stack([P[:-1], P[1:]], axis=1)
+                api.add_line_segments(f"/pendant/playback/trail{i}", seg, (230, 80, 30), thickness=0.004 * size)
+        if src.traj is not None and src.robot_index is not None:
+            robot = scene.robots[src.robot_index].robot
+            program = program_doc(self.session).program(self._robot_file(), robot)
+            for k, w in enumerate(program.waypoints):
+                T = fk(robot, w.q)
+                api.add_frame(f"/pendant/playback/wp{k}", axes_length=0.06 * size, axes_radius=0.003 * size,
+                              position=T[:3, 3], wxyz=matrix_to_quat(T))
+                api.add_label(f"/pendant/playback/wp{k}/label", w.name)
+
+    def _series(self) -> tuple[np.ndarray, list[tuple[str, Robot, np.ndarray]]]:
+        """(t, [(label prefix, robot, q (M, n))...]) of what is loaded."""
+        src, scene = self.source, self.scene
+        assert src is not None and scene is not None
+        several = sum(q is not None for q in src.timeline.q) > 1
+        out = []
+        for i, q in enumerate(src.timeline.q):
+            if q is not None:
+                out.append((f"{scene.robots[i].name} " if several else "", scene.robots[i].robot, q))
+        return src.timeline.t, out
+
+    def _build_plots(self) -> None:
+        for p in self.plots:
+            p.remove()
+        self.plots = []
+        if self.source is None:
+            return
+        t, parts = self._series()
+        idx = np.unique(np.linspace(0, t.shape[0] - 1, min(PLOT_POINTS, t.shape[0])).round().astype(int))
+        self._plot_t = t[idx]
+        self._plot_y: list[list[np.ndarray]] = [[], [], []]
+        labels: list[str] = []
+        for prefix, robot, q in parts:
+            traj = self.source.traj
+            if traj is not None:
+                qd, qdd = traj.qd, traj.qdd
+            else:  # a keyframed motion: finite differences
+                qd = np.gradient(q, t, axis=0)
+                qdd = np.gradient(qd, t, axis=0)
+            for d, arr in enumerate((q, qd, qdd)):
+                f = robot.to_file_units(arr[idx])
+                self._plot_y[d] += [f[:, j] for j in range(robot.n)]
+            units = ["°" if r and robot.units.angle == "deg" else (robot.units.angle if r else robot.units.length)
+                     for r in robot.is_revolute]
+            labels += [f"{prefix}{nm} [{u}]" for nm, u in zip(robot.joint_names, units)]
+        titles = (self.tr("playback.plot_q"), self.tr("playback.plot_qd"), self.tr("playback.plot_qdd"))
+        with self.plot_folder:
+            for d in range(3):
+                series: list[dict[str, object]] = [{"label": "t [s]"}]
+                series += [{"label": lab, "stroke": SERIES_COLORS[k % len(SERIES_COLORS)], "width": 1.5,
+                            "points": {"show": False}} for k, lab in enumerate(labels)]
+                series.append({"label": "▏", "stroke": "#888888", "width": 1.0, "points": {"show": False}})
+                self.plots.append(self.gui.add_uplot(self._plot_data(d, 0.0), tuple(series),  # type: ignore[arg-type]
+                                                     title=titles[d], aspect=1.6))
+
+    def _plot_data(self, d: int, t_cursor: float) -> tuple[np.ndarray, ...]:
+        """The plot's arrays with the playhead as a vertical segment: two extra samples at t_cursor, where the cursor
+        series spans the data range (NaN elsewhere, which uPlot leaves undrawn)."""
+        t = self._plot_t
+        ys = self._plot_y[d]
+        k = int(np.searchsorted(t, t_cursor))
+        tt = np.insert(t, k, [t_cursor, t_cursor])
+        cols = [np.insert(y, k, [np.interp(t_cursor, t, y)] * 2) for y in ys]
+        lo = min((float(np.min(y)) for y in ys), default=0.0)
+        hi = max((float(np.max(y)) for y in ys), default=1.0)
+        if hi - lo < 1e-9:
+            lo, hi = lo - 1.0, hi + 1.0
+        cursor = np.full(tt.shape, np.nan)
+        cursor[k], cursor[k + 1] = lo, hi
+        return (tt, *cols, cursor)
+
+    def _move_cursor(self, t_cursor: float) -> None:
+        for d, p in enumerate(self.plots):
+            p.data = self._plot_data(d, t_cursor)
+
+    # --- downloads --------------------------------------------------------------------------------------------------
+    def csv_text(self) -> str | None:
+        src, scene = self.source, self.scene
+        if src is None or scene is None:
+            return None
+        if src.traj is not None and src.robot_index is not None:
+            return trajectory_csv(scene.robots[src.robot_index].robot, src.traj)
+        # a motion: one CSV of the first moving robot (the others move in step; their q are in their own files)
+        for i, q in enumerate(src.timeline.q):
+            if q is not None:
+                t = src.timeline.t
+                qd = np.gradient(q, t, axis=0)
+                traj = Trajectory(t, q, qd, np.gradient(qd, t, axis=0))
+                return trajectory_csv(scene.robots[i].robot, traj)
+        return None
+
+    def _on_csv(self, event: viser.GuiEvent) -> None:
+        text = self.csv_text()
+        if text is None:
+            self._status("playback.nothing")
+            return
+        self.last_csv = text
+        name = safe_file_name(self.source.name if self.source else "trajectory").removesuffix(".program.yaml")
+        self.session.client.send_file_download(f"{name}.csv", text.encode("utf-8"))
+
+    def _on_gif(self, event: viser.GuiEvent) -> None:
+        w = finite_in(self.gif_w.value, *GIF_SIZE_RANGE)
+        h = finite_in(self.gif_h.value, *GIF_SIZE_RANGE)
+        fps = finite_in(self.gif_fps.value, *GIF_FPS_RANGE)
+        if w is None or h is None or fps is None:
+            self._status("playback.bad_value")
+            return
+        self.record_gif(int(w), int(h), int(fps))
+
+    def record_gif(self, width: int, height: int, fps: int, wait: bool = False) -> threading.Thread | None:
+        """Render the loaded playback frame by frame in this tab's browser (client.get_render, the viewer's camera)
+        and send it as an animated GIF; the progress bar follows. Runs in a worker thread (returned)."""
+        with self._lock:
+            if self.source is None:
+                self._status("playback.nothing")
+                return None
+            if self._gif_thread is not None and self._gif_thread.is_alive():
+                return self._gif_thread
+            self.pause()
+            th = threading.Thread(target=self._gif_worker, args=(width, height, fps), daemon=True,
+                                  name=f"pendant-gif-{self.session.client.client_id}")
+            self._gif_thread = th
+        th.start()
+        if wait:
+            th.join()
+        return th
+
+    def _gif_worker(self, width: int, height: int, fps: int) -> None:
+        import imageio.v3 as iio
+
+        src = self.source
+        if src is None:
+            return
+        period = src.timeline.period
+        count = min(MAX_GIF_FRAMES, max(2, math.floor(period * fps + 1e-9) + 1))
+        positions = [min(k / fps, period) for k in range(count)]
+        frames: list[np.ndarray] = []
+        self.progress.value = 0.0
+        self.progress.visible = True
+        client = self.session.client
+        try:
+            for k, p in enumerate(positions):
+                if self._closed:
+                    return
+                with self._lock:
+                    self._show(p)
+                client.flush()
+                img = client.get_render(height, width, timeout=GIF_RENDER_TIMEOUT)
+                frames.append(np.asarray(img[..., :3], dtype=np.uint8))
+                self.progress.value = 100.0 * (k + 1) / count
+            data = iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=1000.0 / fps, loop=0)
+        except Exception as e:  # a tab that closed or never answered: say so, keep the tab usable
+            if not self._closed:
+                self._status("playback.gif_failed", reason=str(e) or type(e).__name__)
+                self.progress.visible = False
+            return
+        self.last_gif = data
+        name = safe_file_name(src.name).removesuffix(".program.yaml")
+        client.send_file_download(f"{name}.gif", data)
+        self._status("playback.gif_done", frames=len(frames), kb=f"{len(data) / 1000:.0f}")
+        self.progress.visible = False
+
+    # --- lifecycle --------------------------------------------------------------------------------------------------
+    _closed = False
+
+    def refresh(self, snap: Snapshot) -> None:
+        pass
+
+    def close(self) -> None:
+        """The tab closed (or the panel is rebuilt): stop the worker; it never blocks on the session here, since the
+        worker itself may be the thread that is rebuilding the tab."""
+        self._closed = True
+        stop = getattr(self, "_stop", None)
+        if stop is not None:
+            stop.set()
