@@ -13,9 +13,11 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("serve", "serve"),
     ("check", "check"),
     ("fk", "fk"),
+    ("ik", "ik"),
     ("import-matlab", "import_matlab"),
     ("export", "export"),
     ("traj", "traj"),
+    ("workspace", "workspace"),
 )
 
 

@@ -12,12 +12,17 @@ nj + 1 = the tool frame.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import trimesh
 
 from app.kinematics import Robot
+
+if TYPE_CHECKING:
+    import trimesh
+
+# trimesh is imported where meshes are made, not at module import: it costs ~0.6 s, which `pendant serve` would
+# otherwise spend before the page is served (the server warms it up in the background instead).
 
 Role = Literal["base", "joint", "link", "rail", "slider", "tool"]
 
@@ -48,6 +53,8 @@ def link_radius(robot: Robot) -> float:
 
 
 def _segment(p0: np.ndarray, p1: np.ndarray, radius: float) -> trimesh.Trimesh | None:
+    import trimesh
+
     if np.linalg.norm(p1 - p0) < 1e-9:
         return None
     return trimesh.creation.cylinder(radius=radius, segment=np.array([p0, p1]), sections=16)
@@ -93,6 +100,8 @@ def _route(p0: np.ndarray, z0: np.ndarray, p1: np.ndarray, z1: np.ndarray) -> li
 
 def robot_visuals(robot: Robot) -> list[Visual]:
     """The primitives that draw `robot`, each in the frame it moves with."""
+    import trimesh
+
     r = link_radius(robot)
     nj = len(robot.joints)
     out: list[Visual] = []
@@ -158,6 +167,8 @@ def robot_visuals(robot: Robot) -> list[Visual]:
 
 def merged_by_frame(visuals: list[Visual]) -> dict[tuple[int, Role], trimesh.Trimesh]:
     """One mesh per (frame, role): fewer scene nodes to send and update."""
+    import trimesh
+
     groups: dict[tuple[int, Role], list[trimesh.Trimesh]] = {}
     for v in visuals:
         groups.setdefault((v.frame, v.role), []).append(v.mesh)
@@ -178,3 +189,30 @@ def camera_for(points: np.ndarray, up: np.ndarray, size: float) -> tuple[np.ndar
     side /= np.linalg.norm(side)
     eye = center + 2.6 * radius * (side + 0.55 * up)
     return eye, center
+
+
+def primitive_mesh(kind: str, size: tuple[float, ...]) -> trimesh.Trimesh:
+    """A mesh for a URDF-style primitive centred on its frame: box (x, y, z), cylinder (radius, length) along z,
+    sphere (radius,) [m]."""
+    import trimesh
+
+    if kind == "box":
+        return trimesh.creation.box(extents=size)
+    if kind == "cylinder":
+        return trimesh.creation.cylinder(radius=size[0], height=size[1], sections=24)
+    if kind == "sphere":
+        return trimesh.creation.icosphere(subdivisions=2, radius=size[0])
+    raise ValueError(f"unknown primitive {kind!r}; expected box, cylinder or sphere")
+
+
+def urdf_meshes(robot: Robot, root: str | None) -> list[tuple[int, trimesh.Trimesh, tuple[float, float, float] | None]]:
+    """(frame index, mesh in that frame [m], rgb or None) for every <visual> of the URDF the robot was loaded from."""
+    from app.robotfile.urdf import urdf_visuals
+
+    assert robot.source is not None
+    out = []
+    for v in urdf_visuals(robot.source, root=root):
+        mesh = v.geometry.copy() if not hasattr(v.geometry, "kind") else primitive_mesh(v.geometry.kind, v.geometry.size)
+        mesh.apply_transform(v.T_frame_visual)
+        out.append((v.frame, mesh, None if v.rgba is None else tuple(v.rgba[:3])))
+    return out

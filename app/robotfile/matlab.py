@@ -40,7 +40,6 @@ from .writer import format_number, format_text, robot_to_yaml
 # code -> English template for MATLAB import problems, registered into errors.TEMPLATES (as urdf.py does).
 MATLAB_TEMPLATES: dict[str, str] = {
     "matlab_syntax": "MATLAB syntax error: {problem}",
-    "matlab_unclosed": "'{bracket}' is never closed",
     "matlab_no_end": "this '{keyword}' block has no matching 'end'",
     "matlab_stray_end": "'end' without an open for/if/while/function block",
     "matlab_robot_statement": "cannot read this robot definition exactly: {reason}",

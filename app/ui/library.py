@@ -65,6 +65,14 @@ class Library:
                 return path.relative_to(root).as_posix()
         return path.name
 
+    def root_of(self, path: Path) -> Path:
+        """The served directory a file lies in (URDF meshes must resolve inside it); a single file: its folder."""
+        p = path.resolve()
+        for root in self.roots:
+            if root.is_dir() and p.is_relative_to(root):
+                return root
+        return p.parent
+
     def contains(self, path: Path) -> bool:
         """True when path lies under one of the roots (the only files this server reads)."""
         p = path.resolve()
@@ -101,6 +109,10 @@ class Library:
     def _load(self, entry: Entry) -> None:
         try:
             scene = load_scene(entry.path)
+            if entry.path.suffix.lower() == ".urdf":
+                from app.robotfile.urdf import urdf_visuals
+
+                urdf_visuals(entry.path, root=self.root_of(entry.path))  # a mesh outside the served folder is an error
         except (ValueError, OSError) as e:
             entry.error = e
         else:

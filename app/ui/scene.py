@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import viser
 
-from app.geometry import link_radius, merged_by_frame, robot_size, robot_visuals
+from app.geometry import link_radius, merged_by_frame, robot_size, robot_visuals, urdf_meshes
 from app.kinematics import Robot, convert, fk_frames
 from app.kinematics.transforms import matrix_to_quat
 from app.robotfile.scene import Scene
@@ -81,8 +81,18 @@ def dh_label(robot: Robot, i: int, tr: Translator) -> str:
 class SceneView:
     """The drawn scene of one tab. Call `update(qs)` with one q per robot; `set_toggles` to show/hide helpers."""
 
-    def __init__(self, api: viser.SceneApi, scene: Scene, tr: Translator, toggles: Toggles, root: str = "/pendant"):
+    def __init__(
+        self,
+        api: viser.SceneApi,
+        scene: Scene,
+        tr: Translator,
+        toggles: Toggles,
+        root: str = "/pendant",
+        mesh_root: str | None = None,
+    ):
+        """mesh_root: the directory URDF meshes must resolve inside (the served robot directory)."""
         self.api = api
+        self.mesh_root = mesh_root
         self.root = root
         self.scene = scene
         self.tr = tr
@@ -121,14 +131,24 @@ class SceneView:
         tool = api.add_frame(f"{base}/f{nj + 1}", show_axes=True, axes_length=6 * r, axes_radius=0.3 * r)
         colors = {"base": JOINT_GREY, "joint": _darker(color), "rail": JOINT_GREY, "slider": _darker(color),
                   "link": color, "tool": JOINT_GREY}
-        for (frame, role), mesh in merged_by_frame(robot_visuals(robot)).items():
-            api.add_mesh_simple(
-                f"{base}/f{frame}/{role}",
-                vertices=np.asarray(mesh.vertices, dtype=np.float32),
-                faces=np.asarray(mesh.faces, dtype=np.uint32),
-                color=_rgb(colors[role]),
-                flat_shading=False,
-            )
+        if robot.source is not None and robot.source.lower().endswith(".urdf"):
+            # a URDF draws its own <visual> meshes; the kinematic primitives would hide them
+            for k, (frame, mesh, rgb) in enumerate(urdf_meshes(robot, self.mesh_root)):
+                api.add_mesh_simple(
+                    f"{base}/f{frame}/urdf{k}",
+                    vertices=np.asarray(mesh.vertices, dtype=np.float32),
+                    faces=np.asarray(mesh.faces, dtype=np.uint32),
+                    color=_rgb(rgb or color),
+                )
+        else:
+            for (frame, role), mesh in merged_by_frame(robot_visuals(robot)).items():
+                api.add_mesh_simple(
+                    f"{base}/f{frame}/{role}",
+                    vertices=np.asarray(mesh.vertices, dtype=np.float32),
+                    faces=np.asarray(mesh.faces, dtype=np.uint32),
+                    color=_rgb(colors[role]),
+                    flat_shading=False,
+                )
         names = [j.name for j in robot.joints]
         labels = [api.add_label(f"{base}/f{k + 1}/label", names[k], visible=False) for k in range(nj)]
         nodes = RobotNodes(robot, frames, tool, labels)

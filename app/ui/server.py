@@ -34,6 +34,25 @@ def default_robot_paths() -> list[Path]:
     return [Path(__file__).resolve().parents[2] / "robots"]
 
 
+def warm_up() -> None:
+    """Run every compiled kernel once on a tiny robot (numba loads them from its cache, or compiles them), and import
+    the mesh library, so the first browser does not wait for either."""
+    import numpy as np
+    import trimesh  # noqa: F401
+
+    from app.kinematics import fk, fk_frames, jacobian
+    from app.kinematics.dh import dh_rows, robot_from_dh
+    from app.kinematics.ik import ik
+
+    robot = robot_from_dh(dh_rows("standard", [0, 0], [0, 0], [1.0, 1.0], [0, 0]), name="warm-up")
+    q = np.array([0.3, 0.4])
+    fk(robot, q)
+    fk_frames(robot, q)
+    jacobian(robot, q)
+    ik(robot, fk(robot, q), mask=[1, 1, 0, 0, 0, 0])
+    ik(robot, np.stack([fk(robot, q)] * 2), mask=[1, 1, 0, 0, 0, 0])
+
+
 class PendantServer:
     """Serve robot files to browsers. `port=0` picks a free port (read it from `.port`)."""
 
@@ -66,6 +85,8 @@ class PendantServer:
         self.viser.on_client_connect(self._on_connect)
         self.viser.on_client_disconnect(self._on_disconnect)
         self._stop = threading.Event()
+        # Load (or, on a fresh install, compile) the kernels behind jogging and IK now, not on a student's first drag.
+        threading.Thread(target=warm_up, name="pendant-warm-up", daemon=True).start()
         self._watcher: threading.Thread | None = None
         if watch:
             self._watcher = threading.Thread(target=self._watch, name="pendant-watch", daemon=True)

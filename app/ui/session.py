@@ -73,7 +73,9 @@ class Session:
                     self.panel_state.clear()
                     self.view = None
                     if snap.scene is not None:
-                        self.view = SceneView(self.client.scene, snap.scene, self.tr, self.toggles)
+                        entry = self.server.library.get(snap.key) if snap.key else None
+                        mesh_root = str(self.server.library.root_of(entry.path)) if entry is not None else None
+                        self.view = SceneView(self.client.scene, snap.scene, self.tr, self.toggles, mesh_root=mesh_root)
                         self._aim_camera(snap)
                 self.panels = [cls(self) for cls in PANELS]
                 for p in self.panels:

@@ -704,7 +704,11 @@ def test_every_code_is_tested_or_scene_only() -> None:
         from app.robotfile.urdf import URDF_TEMPLATES
     except ImportError:
         URDF_TEMPLATES = {}
-    ours = set(TEMPLATES) - set(URDF_TEMPLATES)
+    try:  # so does the MATLAB importer (tested in test_matlab.py)
+        from app.robotfile.matlab import MATLAB_TEMPLATES
+    except ImportError:
+        MATLAB_TEMPLATES = {}
+    ours = set(TEMPLATES) - set(URDF_TEMPLATES) - set(MATLAB_TEMPLATES)
     assert ours <= tested_here | elsewhere, ours - tested_here - elsewhere
 
 

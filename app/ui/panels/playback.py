@@ -127,7 +127,7 @@ class PlaybackPanel(Panel):
         self.player: Player | None = None
         self.last_gif: bytes | None = None
         self.last_csv: str | None = None
-        self._slider_set = -1.0
+        self._local = threading.local()  # .setting: this thread is moving the slider itself (its callback echoes)
         self._cursor_at = -math.inf
         self.plots: list[viser.GuiUplotHandle] = []
         self.scene = snap.scene
@@ -174,8 +174,7 @@ class PlaybackPanel(Panel):
         self.load_source(default, move=False)
         if self.player is not None and position > 0:  # a language switch: stay where the playhead was
             self.player.seek(position)
-            self._slider_set = round(min(self.player.position(), self.timeline.max), 6)
-            self.timeline.value = self._slider_set
+            self._set_slider(round(min(self.player.position(), self.timeline.max), 6))
             state = self.session.panel_state.get(STATE_KEY)
             if isinstance(state, dict):
                 state["position"] = position
@@ -294,7 +293,7 @@ class PlaybackPanel(Panel):
     def _show(self, position: float) -> None:
         """Move the robots to the playhead, the slider and (throttled) the plots' cursor."""
         src = self.source
-        if src is None:
+        if src is None or self._closed:
             return
         current = self.session.state.snapshot().q
         self.session.set_all(src.timeline.at(position, current))
@@ -303,8 +302,7 @@ class PlaybackPanel(Panel):
             state["position"] = position
         v = round(min(position, self.timeline.max), 6)
         if abs(self.timeline.value - v) > 1e-9:
-            self._slider_set = v
-            self.timeline.value = v
+            self._set_slider(v)
         now = self.clock()
         playing = self.player is not None and self.player.playing
         if not playing or now - self._cursor_at >= PLOT_CURSOR_S:
@@ -328,11 +326,21 @@ class PlaybackPanel(Panel):
         elif action == "stop":
             self.stop()
 
+    def _set_slider(self, v: float) -> None:
+        self._local.setting = True
+        try:
+            self.timeline.value = v
+        finally:
+            self._local.setting = False
+
     def _on_scrub(self, event: viser.GuiEvent) -> None:
-        v = finite_in(self.timeline.value, 0.0, self.timeline.max)
-        if v is None or abs(v - self._slider_set) <= 1e-9:  # our own update echoing back
+        if getattr(self._local, "setting", False):  # our own update echoing back
             return
+        v = finite_in(self.timeline.value, 0.0, self.timeline.max)
         with self._lock:
+            if v is None:  # not a number: put the slider back where the playhead is
+                self._set_slider(self.player.position() if self.player is not None else 0.0)
+                return
             if self.player is not None:
                 self.player.seek(v)
                 self._show(self.player.position())

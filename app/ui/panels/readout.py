@@ -63,7 +63,7 @@ class ReadoutPanel(Panel):
                 f"**{html.escape(robot.name)}** — {tr('readout.tool')}",
                 "",
                 f"| | |\n|---|---|\n| xyz [{L}] | {fmt(p / robot.units.length_scale, 2 if L == 'mm' else 4)} |",
-                f"| xyz [m] | {fmt(p, 4)} |",
+                *([f"| xyz [m] | {fmt(p, 4)} |"] if L != "m" else []),
                 f"| RPY [°] | {fmt(rpy, 2)} |",
                 f"| quat wxyz | {fmt(matrix_to_quat(T), 4)} |",
                 f"| q | {fmt(robot.to_file_units(q), 2)} |",

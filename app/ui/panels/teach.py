@@ -84,7 +84,7 @@ class TeachPanel(Panel):
             lo, hi = float(rng[j, 0]), float(rng[j, 1])
             step = 0.1 if joint.is_revolute or robot.units.length != "m" else 0.001
             s = gui.add_slider(
-                f"{joint.name} ({kind}, {unit})", min=lo, max=hi, step=step,
+                f"{joint.name} ({kind}, {unit})", min=lo, max=hi, step=step, marks=((lo, f"{lo:.4g}"), (hi, f"{hi:.4g}")),
                 initial_value=float(np.clip(qf[j], lo, hi)), hint=tr("teach.slider_hint", lo=f"{lo:g}", hi=f"{hi:g}"),
             )
             s.on_update(lambda ev, i=i, j=j: self._on_slider(i, j))

@@ -208,8 +208,9 @@ class WorkspaceStore:
             self.nodes[i] = job.nodes
             self.job = job
             self.error = None
-            job.thread = threading.Thread(target=self._run, args=(job,), name=f"pendant-workspace-{job.id}",
-                                          daemon=True)
+            job.thread = threading.Thread(
+                target=self._run, args=(job,), name=f"pendant-workspace-{job.id}", daemon=True
+            )
             job.thread.start()
             if self.panel is not None:
                 # under the lock, so a job that ends at once cannot run job_ended before this
@@ -240,9 +241,16 @@ class WorkspaceStore:
     def _run(self, job: Job) -> None:
         t0 = time.perf_counter()
         try:
-            cloud = workspace(job.robot, job.n, seed=SEED, values=job.values, chunk=CHUNK,
-                              progress=lambda f: self._progress(job, f), cancel=job.stopped,
-                              on_chunk=lambda s, p, v: self._on_chunk(job, s, p, v))
+            cloud = workspace(
+                job.robot,
+                job.n,
+                seed=SEED,
+                values=job.values,
+                chunk=CHUNK,
+                progress=lambda f: self._progress(job, f),
+                cancel=job.stopped,
+                on_chunk=lambda s, p, v: self._on_chunk(job, s, p, v),
+            )
             complete, fraction = True, 1.0
         except WorkspaceCancelled as e:
             cloud, complete, fraction = e.partial, False, e.fraction
@@ -317,8 +325,12 @@ class WorkspaceStore:
                 return
             s = self.settings
             h = self.scene.add_point_cloud(
-                f"{ROOT}/r{job.robot_index}/j{job.id}/{len(job.nodes)}", points=p, colors=colors,
-                point_size=self.point_size_m(), point_shape="rounded", visible=s.visible,
+                f"{ROOT}/r{job.robot_index}/j{job.id}/{len(job.nodes)}",
+                points=p,
+                colors=colors,
+                point_size=self.point_size_m(),
+                point_shape="rounded",
+                visible=s.visible,
             )
             job.nodes.append(h)
             job.drawn += int(p.shape[0])
@@ -339,8 +351,9 @@ class WorkspaceStore:
                     self.dirty.add(i)
         self.redrawer.request()
 
-    def display(self, result: Result, color: str, slab: tuple[int, float, float] | None) -> tuple[np.ndarray,
-                                                                                                  np.ndarray]:
+    def display(
+        self, result: Result, color: str, slab: tuple[int, float, float] | None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(points (M, 3) float32 [m], colours (M, 3) uint8) of a cloud as drawn: the even subsample, then the slab."""
         cloud = result.cloud
         key = color if color in cloud.values else "height"
@@ -374,10 +387,16 @@ class WorkspaceStore:
                     _remove(h)
                 nodes: list[viser.PointCloudHandle] = []
                 if p.shape[0] > 0:
-                    nodes.append(self.scene.add_point_cloud(
-                        f"{ROOT}/r{i}/v{next(_ids)}", points=p, colors=colors, point_size=self.point_size_m(),
-                        point_shape="rounded", visible=self.settings.visible,
-                    ))
+                    nodes.append(
+                        self.scene.add_point_cloud(
+                            f"{ROOT}/r{i}/v{next(_ids)}",
+                            points=p,
+                            colors=colors,
+                            point_size=self.point_size_m(),
+                            point_shape="rounded",
+                            visible=self.settings.visible,
+                        )
+                    )
                 self.nodes[i] = nodes
                 result.drawn = int(p.shape[0])
                 panel = self.panel
@@ -429,14 +448,27 @@ class WorkspacePanel(Panel):
             if len(self.names) > 1:
                 self.robot = gui.add_dropdown(tr("workspace.robot"), self.names, initial_value=self.names[s.robot])
                 self.robot.on_update(self._on_robot)
-            self.samples = gui.add_dropdown(tr("workspace.samples"), list(SAMPLE_PRESETS), initial_value=s.samples,
-                                            hint=tr("workspace.samples_hint"))
+            self.samples = gui.add_dropdown(
+                tr("workspace.samples"),
+                list(SAMPLE_PRESETS),
+                initial_value=s.samples,
+                hint=tr("workspace.samples_hint"),
+            )
             self.samples.on_update(self._on_samples)
-            self.color = gui.add_dropdown(tr("workspace.color"), list(self.color_options),
-                                          initial_value=self.color_labels[s.color], hint=tr("workspace.color_hint"))
+            self.color = gui.add_dropdown(
+                tr("workspace.color"),
+                list(self.color_options),
+                initial_value=self.color_labels[s.color],
+                hint=tr("workspace.color_hint"),
+            )
             self.color.on_update(self._on_color)
-            self.point_size = gui.add_slider(tr("workspace.point_size", unit=u), min=lo_m / L, max=hi_m / L,
-                                             step=lo_m / L, initial_value=s.point_size)
+            self.point_size = gui.add_slider(
+                tr("workspace.point_size", unit=u),
+                min=lo_m / L,
+                max=hi_m / L,
+                step=lo_m / L,
+                initial_value=s.point_size,
+            )
             self.point_size.on_update(self._on_point_size)
             self.visible = gui.add_checkbox(tr("workspace.show"), s.visible)
             self.visible.on_update(self._on_visible)
@@ -448,19 +480,27 @@ class WorkspacePanel(Panel):
             self.stats = gui.add_markdown("")
             self.slice = gui.add_checkbox(tr("workspace.slice"), s.slice_on, hint=tr("workspace.slice_hint"))
             self.slice.on_update(self._on_slice)
-            self.slice_axis = gui.add_dropdown(tr("workspace.slice_axis"), list(AXES),
-                                               initial_value=AXES[s.slice_axis])
+            self.slice_axis = gui.add_dropdown(tr("workspace.slice_axis"), list(AXES), initial_value=AXES[s.slice_axis])
             self.slice_axis.on_update(self._on_slice)
-            self.slice_centre = gui.add_slider(tr("workspace.slice_centre", unit=u), min=-span, max=span,
-                                               step=self._step(span), initial_value=float(np.clip(s.slice_centre,
-                                                                                                  -span, span)))
+            self.slice_centre = gui.add_slider(
+                tr("workspace.slice_centre", unit=u),
+                min=-span,
+                max=span,
+                step=self._step(span),
+                initial_value=float(np.clip(s.slice_centre, -span, span)),
+            )
             self.slice_centre.on_update(self._on_slice)
-            self.slice_half = gui.add_slider(tr("workspace.slice_half", unit=u), min=self._step(span), max=span / 2,
-                                             step=self._step(span), initial_value=float(np.clip(
-                                                 s.slice_half, self._step(span), span / 2)))
+            self.slice_half = gui.add_slider(
+                tr("workspace.slice_half", unit=u),
+                min=self._step(span),
+                max=span / 2,
+                step=self._step(span),
+                initial_value=float(np.clip(s.slice_half, self._step(span), span / 2)),
+            )
             self.slice_half.on_update(self._on_slice)
-            self.target = gui.add_vector3(tr("workspace.target", unit=u), s.target, step=self._step(span),
-                                          hint=tr("workspace.target_hint"))
+            self.target = gui.add_vector3(
+                tr("workspace.target", unit=u), s.target, step=self._step(span), hint=tr("workspace.target_hint")
+            )
             self.target.on_update(self._on_target)
             gui.add_button(tr("workspace.use_tool")).on_click(self._on_use_tool)
             self.reach = gui.add_markdown("")
@@ -561,8 +601,9 @@ class WorkspacePanel(Panel):
             r = store.results.get(store.settings.robot)
             recompute = r is not None and key not in r.cloud.values and store.job is None
             if recompute:
-                store.settings.samples = next((lab for lab, n in SAMPLE_PRESETS.items() if n == r.cloud.points.shape[0]),
-                                              store.settings.samples)
+                store.settings.samples = next(
+                    (lab for lab, n in SAMPLE_PRESETS.items() if n == r.cloud.points.shape[0]), store.settings.samples
+                )
                 self.samples.value = store.settings.samples
         if recompute:
             self._start()
@@ -767,8 +808,11 @@ class WorkspacePanel(Panel):
         else:
             h = self._fmt_len(r.occupancy.resolution_m)
             inside = bool(r.occupancy.contains(p_m)[0])
-            lines.append(("✓ " + tr("workspace.reach.voxel_yes", h=h, unit=u)) if inside else
-                         ("✗ " + tr("workspace.reach.voxel_no", h=h, unit=u)))
+            lines.append(
+                ("✓ " + tr("workspace.reach.voxel_yes", h=h, unit=u))
+                if inside
+                else ("✗ " + tr("workspace.reach.voxel_no", h=h, unit=u))
+            )
             lines.append(tr("workspace.reach.nearest", d=self._fmt_len(nearest_distance(r.cloud.points, p_m)), unit=u))
         with store.lock:
             if store.panel is not self:
