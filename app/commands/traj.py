@@ -28,9 +28,9 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ign
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from app.robotfile.loader import read_text
     from app.robotfile.plan import DEFAULT_RATE, plan, trajectory_csv
     from app.robotfile.program import program_from_yaml
-    from app.robotfile.loader import read_text
     from app.robotfile.writer import atomic_write_text
 
     if args.steps is not None and args.steps < 2:

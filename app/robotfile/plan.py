@@ -44,7 +44,12 @@ class PlanError(ValueError):
     (of the move in its program file, or None) and the reason."""
 
     def __init__(
-        self, message: str, *, move_index: int, sample_index: int | None = None, line: int | None = None,
+        self,
+        message: str,
+        *,
+        move_index: int,
+        sample_index: int | None = None,
+        line: int | None = None,
         file: str | None = None,
     ) -> None:
         self.move_index = move_index
@@ -175,8 +180,9 @@ def plan(
             add(move.dwell * np.arange(k + 1) / k, hold, np.zeros_like(hold), np.zeros_like(hold))
             t_now += move.dwell
         if count > MAX_SAMPLES:
-            raise PlanError(f"the program has more than {MAX_SAMPLES} samples", move_index=i, line=move.line,
-                            file=program.source)
+            raise PlanError(
+                f"the program has more than {MAX_SAMPLES} samples", move_index=i, line=move.line, file=program.source
+            )
         segments.append(Segment(i, move.kind, move.to, t_begin, t1, t_now, i0, max(count - 1, 0)))
     if count == 0:  # nothing moves: the start pose alone
         add(np.zeros(1), q[None].copy(), np.zeros((1, robot.n)), np.zeros((1, robot.n)))
@@ -224,7 +230,10 @@ def _sample_move(
         at = f" (t = {t[k]:.3g} s)" if k is not None else ""
         raise PlanError(
             f"move {i + 1} (MoveL to {move.to}): {path.reason}{at}",
-            move_index=i, sample_index=k, line=move.line, file=program.source,
+            move_index=i,
+            sample_index=k,
+            line=move.line,
+            file=program.source,
         )
     q = path.q
     qd = np.gradient(q, t, axis=0)
@@ -262,7 +271,9 @@ class Timeline:
     def at(self, position: float, current: Sequence[Array]) -> list[Array]:
         """Every robot's q at a playhead position; robots without samples keep `current`."""
         s = self.phase(position)
-        return [np.array(c, dtype=np.float64) if q is None else interpolate(self.t, q, s) for q, c in zip(self.q, current)]
+        return [
+            np.array(c, dtype=np.float64) if q is None else interpolate(self.t, q, s) for q, c in zip(self.q, current)
+        ]
 
 
 def program_timeline(traj: Trajectory, robot_index: int, n_robots: int) -> Timeline:
@@ -301,14 +312,16 @@ def trajectory_csv(robot: Robot, traj: Trajectory) -> str:
     T = T[None] if T.ndim == 2 else T
     xyz = T[:, :3, 3] / robot.units.length_scale
     rpy = matrix_to_rpy(T) / robot.units.angle_scale
-    cols = np.column_stack([
-        traj.t,
-        robot.to_file_units(traj.q),
-        robot.to_file_units(traj.qd),
-        robot.to_file_units(traj.qdd),
-        xyz,
-        rpy,
-    ])
+    cols = np.column_stack(
+        [
+            traj.t,
+            robot.to_file_units(traj.q),
+            robot.to_file_units(traj.qd),
+            robot.to_file_units(traj.qdd),
+            xyz,
+            rpy,
+        ]
+    )
     lines = [",".join(header)]
     cols = cols + 0.0  # no '-0' in the text
     lines += [",".join(f"{v:.9g}" for v in row) for row in cols]

@@ -7,7 +7,9 @@ languages (a dot as decimal separator).
 
 from __future__ import annotations
 
-from .locale import en, zh
+from app.robotfile import errors
+
+from .locale import en, zh, zh_errors
 
 LANGUAGES: dict[str, dict[str, str]] = {"en": en.MESSAGES, "zh": zh.MESSAGES}
 LANGUAGE_NAMES: dict[str, str] = {"en": "English", "zh": "中文"}
@@ -27,6 +29,29 @@ def t(lang: str, key: str, /, **params: object) -> str:
     if template is None:
         return key
     return template.format(**params) if params else template
+
+
+# Error explanations by code (robot, scene, URDF, MATLAB and program files). English lives beside the errors themselves
+# (app.robotfile.errors.TEMPLATES); other languages translate the same codes.
+ERROR_CATALOGUES: dict[str, tuple[dict[str, str], dict[str, str]]] = {
+    "en": (errors.TEMPLATES, errors.HINTS),
+    "zh": (zh_errors.ERRORS, zh_errors.HINTS),
+}
+
+
+def translate_error(error: errors.RobotFileError, lang: str) -> str:
+    """The error as str() gives it, with the explanation in `lang`: the file:line: key part stays as it is."""
+    if lang == "en" or lang not in ERROR_CATALOGUES:
+        return str(error)
+    templates, hints = ERROR_CATALOGUES[lang]
+    template = templates.get(error.code)
+    if template is None:
+        return str(error)
+    text = template.format(**error.params)
+    if error.hint is not None and error.hint in hints:
+        text = f"{text}；{hints[error.hint].format(**error.params)}"
+    parts = [p for p in (error.location, error.path) if p]
+    return ": ".join([*parts, text])
 
 
 class Translator:

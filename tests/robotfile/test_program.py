@@ -191,8 +191,14 @@ def test_movel_reports_the_move_and_sample(cartesian) -> None:  # type: ignore[n
     # Along the seed's line X (q1) moves the tool along world y (DESIGN.md section 2).
     mm = 1e-3
     s_q, e_q = np.array([0.0, 0.0, 150 * mm, 0.0]), np.array([200 * mm, 0.0, 150 * mm, 0.0])
-    p = Program("line", "cartesian.yaml", waypoints=(Waypoint("s", s_q), Waypoint("e", e_q)),
-                moves=(Move("MoveL", "e", speed_pct=100.0),), units=cartesian.units, source="line.program.yaml")
+    p = Program(
+        "line",
+        "cartesian.yaml",
+        waypoints=(Waypoint("s", s_q), Waypoint("e", e_q)),
+        moves=(Move("MoveL", "e", speed_pct=100.0),),
+        units=cartesian.units,
+        source="line.program.yaml",
+    )
     traj = plan(cartesian, p, s_q)
     np.testing.assert_allclose(traj.q[-1], e_q, atol=1e-8)
     assert traj.duration == pytest.approx(1.5 * 0.2 / cartesian.v_max)  # ctraj's trapezoid peaks at 1.5 × mean
@@ -204,9 +210,14 @@ def test_movel_through_the_unreachable_core_reports_move_and_sample(scara) -> No
     deg = math.pi / 180
     a = np.array([0.0, 30 * deg, 0.0, 0.05])
     b = np.array([180 * deg, 30 * deg, 0.0, 0.05])
-    p = Program("through", "scara.yaml", waypoints=(Waypoint("a", a), Waypoint("b", b)),
-                moves=(Move("MoveJ", "a", duration=1.0, speed_pct=None), Move("MoveL", "b", speed_pct=50.0, line=14)),
-                units=scara.units, source="through.program.yaml")
+    p = Program(
+        "through",
+        "scara.yaml",
+        waypoints=(Waypoint("a", a), Waypoint("b", b)),
+        moves=(Move("MoveJ", "a", duration=1.0, speed_pct=None), Move("MoveL", "b", speed_pct=50.0, line=14)),
+        units=scara.units,
+        source="through.program.yaml",
+    )
     with pytest.raises(PlanError) as info:
         plan(scara, p, a)
     e = info.value

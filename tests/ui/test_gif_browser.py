@@ -36,19 +36,26 @@ def browser_page(tmp_path: Path) -> Iterator[object]:
     _need_chromium()
     sync_api = pytest.importorskip("playwright.sync_api")
     with sync_api.sync_playwright() as pw:
-        browser = pw.chromium.launch(
+        # Playwright takes the profile folder (--user-data-dir) only through a persistent context.
+        context = pw.chromium.launch_persistent_context(
+            user_data_dir=f"{tmp_path}/ud",
             executable_path=str(CHROMIUM),
             args=[
-                "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                f"--user-data-dir={tmp_path}/ud",
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-quic",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
             ],
+            viewport={"width": 1000, "height": 700},
         )
         try:
-            page = browser.new_page(viewport={"width": 1000, "height": 700})
-            yield page
+            yield context.pages[0] if context.pages else context.new_page()
         finally:
-            browser.close()
+            context.close()
 
 
 def test_gif_of_a_short_playback(browser_page) -> None:  # type: ignore[no-untyped-def]
@@ -67,9 +74,16 @@ def test_gif_of_a_short_playback(browser_page) -> None:  # type: ignore[no-untyp
         # a 1-second swing of J1 through 120°: the arm visibly sweeps across the view
         a = robot.from_file_units([-60.0, 30.0, 0.0, 50.0])
         b = robot.from_file_units([60.0, 30.0, 0.0, 50.0])
-        program.doc.replace_with(Program("swing", "scara.yaml", (Waypoint("a", a), Waypoint("b", b)),
-                                         (Move("MoveJ", "b", "quintic", duration=1.0, speed_pct=None),),
-                                         units=robot.units, start="a"))
+        program.doc.replace_with(
+            Program(
+                "swing",
+                "scara.yaml",
+                (Waypoint("a", a), Waypoint("b", b)),
+                (Move("MoveJ", "b", "quintic", duration=1.0, speed_pct=None),),
+                units=robot.units,
+                start="a",
+            )
+        )
         assert playback.load_source("program")
         thread = playback.record_gif(240, 180, 5)
         assert thread is not None

@@ -206,16 +206,41 @@ def test_upload_is_checked_and_capped(tmp_server: PendantServer) -> None:
     assert not program.accept_upload("big.program.yaml", b"#" * (MAX_UPLOAD_BYTES + 1))
     # announced from the wire: refused before any part is buffered
     uuid = program.upload._impl.uuid
-    client.send({"type": "FileTransferStartUpload", "source_component_uuid": uuid, "transfer_uuid": "t1",
-                 "filename": "huge.yaml", "mime_type": "text/plain", "part_count": 3, "size_bytes": 3_000_000})
+    client.send(
+        {
+            "type": "FileTransferStartUpload",
+            "source_component_uuid": uuid,
+            "transfer_uuid": "t1",
+            "filename": "huge.yaml",
+            "mime_type": "text/plain",
+            "part_count": 3,
+            "size_bytes": 3_000_000,
+        }
+    )
     assert wait_until(lambda: "kB" in program.status.content and "1000" in program.status.content)
     assert "t1" not in session.client.gui._current_file_upload_states
     # a small upload over the wire goes through to on_upload
     data = text.replace("uploaded", "wired").encode()
-    client.send({"type": "FileTransferStartUpload", "source_component_uuid": uuid, "transfer_uuid": "t2",
-                 "filename": "w.program.yaml", "mime_type": "text/plain", "part_count": 1, "size_bytes": len(data)})
-    client.send({"type": "FileTransferPart", "source_component_uuid": uuid, "transfer_uuid": "t2", "part_index": 0,
-                 "content": data})
+    client.send(
+        {
+            "type": "FileTransferStartUpload",
+            "source_component_uuid": uuid,
+            "transfer_uuid": "t2",
+            "filename": "w.program.yaml",
+            "mime_type": "text/plain",
+            "part_count": 1,
+            "size_bytes": len(data),
+        }
+    )
+    client.send(
+        {
+            "type": "FileTransferPart",
+            "source_component_uuid": uuid,
+            "transfer_uuid": "t2",
+            "part_index": 0,
+            "content": data,
+        }
+    )
     assert wait_until(lambda: program.doc.name == "wired")
     client.close()
 
@@ -232,8 +257,11 @@ def test_record_rename_reorder_delete(server: PendantServer) -> None:
     # rename p2 -> goal through the GUI: the move follows
     program.wp_select.value = "p2"
     program.wp_name.value = "goal"
-    uuid_group = next(u for u, props in client.gui.items() if props.get("options") and "↑" in props["options"]
-                      and program.tr("program.rename") in props["options"])
+    uuid_group = next(
+        u
+        for u, props in client.gui.items()
+        if props.get("options") and "↑" in props["options"] and program.tr("program.rename") in props["options"]
+    )
     client.click(uuid_group, program.tr("program.rename"))
     assert wait_until(lambda: [w.name for w in doc.waypoints] == ["p1", "goal"])
     assert doc.moves[0].to == "goal"

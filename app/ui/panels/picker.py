@@ -6,19 +6,18 @@ import html
 
 import viser
 
-from ..i18n import LANGUAGE_NAMES
+from app.robotfile.errors import RobotFileError
+
+from ..i18n import LANGUAGE_NAMES, translate_error
 from ..state import Snapshot
 from .base import Panel, option_key
 
 
 def error_text(tr, error: Exception) -> str:  # type: ignore[no-untyped-def]
-    """An error for display: a robot-file error translated from its code and parameters, else its own text."""
-    code = getattr(error, "code", None)
-    if code is not None and hasattr(error, "location"):
-        key = f"error.{code}"
-        msg = tr(key, **getattr(error, "params", {}))
-        if msg != key:
-            return f"{error.location}: {msg}"
+    """An error for display: a robot-file error in the tab's language (translated from its code and parameters,
+    keeping the file:line:key part), any other error as its own text."""
+    if isinstance(error, RobotFileError):
+        return translate_error(error, tr.lang)
     return str(error)
 
 

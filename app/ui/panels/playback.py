@@ -139,8 +139,11 @@ class PlaybackPanel(Panel):
             self.source_options[tr("playback.motion", name=m.name)] = f"motion:{m.name}"
         saved = self.session.panel_state.get(STATE_KEY)
         saved_key = saved.get("source") if isinstance(saved, dict) else None
-        default = saved_key if saved_key in self.source_options.values() else (
-            f"motion:{snap.scene.motions[0].name}" if snap.scene.motions else "program")
+        default = (
+            saved_key
+            if saved_key in self.source_options.values()
+            else (f"motion:{snap.scene.motions[0].name}" if snap.scene.motions else "program")
+        )
         label = next(lab for lab, k in self.source_options.items() if k == default)
         self.transport = {tr("playback.play"): "play", tr("playback.pause"): "pause", tr("playback.stop"): "stop"}
         self.folder = gui.add_folder(tr("playback.title"))
@@ -151,8 +154,9 @@ class PlaybackPanel(Panel):
             self.buttons.on_click(self._on_transport)
             self.timeline = gui.add_slider(tr("playback.time"), min=0.0, max=1.0, step=0.01, initial_value=0.0)
             self.timeline.on_update(self._on_scrub)
-            self.speed = gui.add_slider(tr("playback.speed"), min=SPEED_RANGE[0], max=SPEED_RANGE[1], step=0.1,
-                                        initial_value=1.0)
+            self.speed = gui.add_slider(
+                tr("playback.speed"), min=SPEED_RANGE[0], max=SPEED_RANGE[1], step=0.1, initial_value=1.0
+            )
             self.speed.on_update(self._on_speed)
             self.loop = gui.add_checkbox(tr("playback.loop"), False)
             self.loop.on_update(self._on_loop)
@@ -162,12 +166,15 @@ class PlaybackPanel(Panel):
             self.plot_folder = gui.add_folder(tr("playback.plots"), expand_by_default=False)
             with gui.add_folder(tr("playback.export"), expand_by_default=False):
                 gui.add_button(tr("playback.csv")).on_click(self._on_csv)
-                self.gif_w = gui.add_number(tr("playback.gif_width"), 480, min=GIF_SIZE_RANGE[0],
-                                            max=GIF_SIZE_RANGE[1], step=1)
-                self.gif_h = gui.add_number(tr("playback.gif_height"), 360, min=GIF_SIZE_RANGE[0],
-                                            max=GIF_SIZE_RANGE[1], step=1)
-                self.gif_fps = gui.add_number(tr("playback.gif_fps"), 10, min=GIF_FPS_RANGE[0], max=GIF_FPS_RANGE[1],
-                                              step=1)
+                self.gif_w = gui.add_number(
+                    tr("playback.gif_width"), 480, min=GIF_SIZE_RANGE[0], max=GIF_SIZE_RANGE[1], step=1
+                )
+                self.gif_h = gui.add_number(
+                    tr("playback.gif_height"), 360, min=GIF_SIZE_RANGE[0], max=GIF_SIZE_RANGE[1], step=1
+                )
+                self.gif_fps = gui.add_number(
+                    tr("playback.gif_fps"), 10, min=GIF_FPS_RANGE[0], max=GIF_FPS_RANGE[1], step=1
+                )
                 gui.add_button(tr("playback.gif")).on_click(self._on_gif)
                 self.progress = gui.add_progress_bar(0.0, visible=False)
         position = float(saved.get("position", 0.0)) if isinstance(saved, dict) else 0.0
@@ -242,18 +249,26 @@ class PlaybackPanel(Panel):
     # --- transport --------------------------------------------------------------------------------------------------
     def play(self) -> None:
         with self._lock:
-            if self.source is None or (self.source.key == "program" and
-                                       program_doc(self.session).version != getattr(self, "_doc_version", -1)):
-                key = self.source.key if self.source is not None else option_key(self.source_dd.value,
-                                                                                 self.source_options)
+            if self.source is None or (
+                self.source.key == "program" and program_doc(self.session).version != getattr(self, "_doc_version", -1)
+            ):
+                key = (
+                    self.source.key
+                    if self.source is not None
+                    else option_key(self.source_dd.value, self.source_options)
+                )
                 if key is None or not self.load_source(key):
                     return
             assert self.player is not None
             self.player.play()
             if self._worker is None or not self._worker.is_alive() or self._stop.is_set():
                 self._stop = threading.Event()
-                self._worker = threading.Thread(target=self._run, args=(self._stop,), daemon=True,
-                                                name=f"pendant-playback-{self.session.client.client_id}")
+                self._worker = threading.Thread(
+                    target=self._run,
+                    args=(self._stop,),
+                    daemon=True,
+                    name=f"pendant-playback-{self.session.client.client_id}",
+                )
                 self._worker.start()
 
     def pause(self) -> None:
@@ -387,8 +402,13 @@ class PlaybackPanel(Panel):
             program = program_doc(self.session).program(self._robot_file(), robot)
             for k, w in enumerate(program.waypoints):
                 T = fk(robot, w.q)
-                api.add_frame(f"/pendant/playback/wp{k}", axes_length=0.06 * size, axes_radius=0.003 * size,
-                              position=T[:3, 3], wxyz=matrix_to_quat(T))
+                api.add_frame(
+                    f"/pendant/playback/wp{k}",
+                    axes_length=0.06 * size,
+                    axes_radius=0.003 * size,
+                    position=T[:3, 3],
+                    wxyz=matrix_to_quat(T),
+                )
                 api.add_label(f"/pendant/playback/wp{k}/label", w.name)
 
     def _series(self) -> tuple[np.ndarray, list[tuple[str, Robot, np.ndarray]]]:
@@ -423,18 +443,33 @@ class PlaybackPanel(Panel):
             for d, arr in enumerate((q, qd, qdd)):
                 f = robot.to_file_units(arr[idx])
                 self._plot_y[d] += [f[:, j] for j in range(robot.n)]
-            units = ["°" if r and robot.units.angle == "deg" else (robot.units.angle if r else robot.units.length)
-                     for r in robot.is_revolute]
+            units = [
+                "°" if r and robot.units.angle == "deg" else (robot.units.angle if r else robot.units.length)
+                for r in robot.is_revolute
+            ]
             labels += [f"{prefix}{nm} [{u}]" for nm, u in zip(robot.joint_names, units)]
         titles = (self.tr("playback.plot_q"), self.tr("playback.plot_qd"), self.tr("playback.plot_qdd"))
         with self.plot_folder:
             for d in range(3):
                 series: list[dict[str, object]] = [{"label": "t [s]"}]
-                series += [{"label": lab, "stroke": SERIES_COLORS[k % len(SERIES_COLORS)], "width": 1.5,
-                            "points": {"show": False}} for k, lab in enumerate(labels)]
+                series += [
+                    {
+                        "label": lab,
+                        "stroke": SERIES_COLORS[k % len(SERIES_COLORS)],
+                        "width": 1.5,
+                        "points": {"show": False},
+                    }
+                    for k, lab in enumerate(labels)
+                ]
                 series.append({"label": "▏", "stroke": "#888888", "width": 1.0, "points": {"show": False}})
-                self.plots.append(self.gui.add_uplot(self._plot_data(d, 0.0), tuple(series),  # type: ignore[arg-type]
-                                                     title=titles[d], aspect=1.6))
+                self.plots.append(
+                    self.gui.add_uplot(
+                        self._plot_data(d, 0.0),
+                        tuple(series),  # type: ignore[arg-type]
+                        title=titles[d],
+                        aspect=1.6,
+                    )
+                )
 
     def _plot_data(self, d: int, t_cursor: float) -> tuple[np.ndarray, ...]:
         """The plot's arrays with the playhead as a vertical segment: two extra samples at t_cursor, where the cursor
@@ -500,8 +535,12 @@ class PlaybackPanel(Panel):
             if self._gif_thread is not None and self._gif_thread.is_alive():
                 return self._gif_thread
             self.pause()
-            th = threading.Thread(target=self._gif_worker, args=(width, height, fps), daemon=True,
-                                  name=f"pendant-gif-{self.session.client.client_id}")
+            th = threading.Thread(
+                target=self._gif_worker,
+                args=(width, height, fps),
+                daemon=True,
+                name=f"pendant-gif-{self.session.client.client_id}",
+            )
             self._gif_thread = th
         th.start()
         if wait:
@@ -522,6 +561,11 @@ class PlaybackPanel(Panel):
         self.progress.visible = True
         client = self.session.client
         try:
+            # one render first, discarded: a freshly opened viewer can still be settling its camera on the first frame
+            with self._lock:
+                self._show(positions[0])
+            client.flush()
+            client.get_render(height, width, timeout=GIF_RENDER_TIMEOUT)
             for k, p in enumerate(positions):
                 if self._closed:
                     return

@@ -57,8 +57,9 @@ class ProgramDoc:
 
     def program(self, robot_file: str, robot: Robot) -> Program:
         with self.lock:
-            return Program(self.name, robot_file, tuple(self.waypoints), tuple(self.moves), units=robot.units,
-                           start=self.start)
+            return Program(
+                self.name, robot_file, tuple(self.waypoints), tuple(self.moves), units=robot.units, start=self.start
+            )
 
     def replace_with(self, p: Program) -> None:
         with self.lock:
@@ -110,8 +111,10 @@ def cap_uploads(gui: viser.GuiApi, uuid: str, limit: int, refused: Callable[[str
                 return
             part_orig(client_id, msg)
 
-        for cls, orig, new in ((_messages.FileTransferStartUpload, start_orig, on_start),
-                               (_messages.FileTransferPart, part_orig, on_part)):
+        for cls, orig, new in (
+            (_messages.FileTransferStartUpload, start_orig, on_start),
+            (_messages.FileTransferPart, part_orig, on_part),
+        ):
             lst = handlers.get(cls, [])
             handlers[cls] = [new if cb == orig else cb for cb in lst]
     caps[uuid] = (limit, refused)
@@ -131,11 +134,15 @@ class ProgramPanel(Panel):
         self.kind_options = {k: k for k in MOVE_KINDS}
         self.profile_options = {tr(f"program.profile_{p}"): p for p in PROFILES}
         self.timing_options = {tr("program.timing_duration"): "duration", tr("program.timing_speed"): "speed"}
-        self.wp_actions = {tr("program.go"): "go", "↑": "up", "↓": "down", tr("program.rename"): "rename",
-                           tr("program.delete"): "delete"}
+        self.wp_actions = {
+            tr("program.go"): "go",
+            "↑": "up",
+            "↓": "down",
+            tr("program.rename"): "rename",
+            tr("program.delete"): "delete",
+        }
         self.move_actions = {"↑": "up", "↓": "down", tr("program.delete"): "delete"}
-        self.file_actions = {tr("program.load"): "load", tr("program.save"): "save",
-                             tr("program.download"): "download"}
+        self.file_actions = {tr("program.load"): "load", tr("program.save"): "save", tr("program.download"): "download"}
         self.folder = gui.add_folder(tr("program.title"), expand_by_default=False)
         with self.folder:
             if len(snap.scene.robots) > 1:
@@ -149,12 +156,15 @@ class ProgramPanel(Panel):
             with gui.add_folder(tr("program.moves")):
                 self.kind = gui.add_dropdown(tr("program.kind"), list(self.kind_options), initial_value="MoveJ")
                 self.target = gui.add_dropdown(tr("program.to"), ["—"])
-                self.profile = gui.add_dropdown(tr("program.profile"), list(self.profile_options),
-                                                initial_value=tr("program.profile_quintic"))
-                self.timing = gui.add_dropdown(tr("program.timing"), list(self.timing_options),
-                                               initial_value=tr("program.timing_speed"))
-                self.value = gui.add_number(tr("program.value"), 50.0, min=0.01, max=3600.0, step=0.01,
-                                            hint=tr("program.value_hint"))
+                self.profile = gui.add_dropdown(
+                    tr("program.profile"), list(self.profile_options), initial_value=tr("program.profile_quintic")
+                )
+                self.timing = gui.add_dropdown(
+                    tr("program.timing"), list(self.timing_options), initial_value=tr("program.timing_speed")
+                )
+                self.value = gui.add_number(
+                    tr("program.value"), 50.0, min=0.01, max=3600.0, step=0.01, hint=tr("program.value_hint")
+                )
                 self.dwell = gui.add_number(tr("program.dwell"), 0.0, min=0.0, max=3600.0, step=0.1)
                 gui.add_button(tr("program.add_move")).on_click(self._on_add_move)
                 self.move_select = gui.add_dropdown(tr("program.move"), ["—"])
@@ -163,8 +173,9 @@ class ProgramPanel(Panel):
                 self.file_name = gui.add_text(tr("program.file_name"), self.doc.name)
                 self.file_select = gui.add_dropdown(tr("program.file_select"), ["—"])
                 gui.add_button_group("   ", list(self.file_actions)).on_click(self._on_file_action)
-                self.upload = gui.add_upload_button(tr("program.upload"), mime_type="*/*",
-                                                    hint=tr("program.upload_hint", kb=MAX_UPLOAD_BYTES // 1000))
+                self.upload = gui.add_upload_button(
+                    tr("program.upload"), mime_type="*/*", hint=tr("program.upload_hint", kb=MAX_UPLOAD_BYTES // 1000)
+                )
                 self.upload.on_upload(self._on_upload)
                 cap_uploads(gui, self.upload._impl.uuid, MAX_UPLOAD_BYTES, self._refused)
             self.status = gui.add_markdown("")
@@ -207,8 +218,12 @@ class ProgramPanel(Panel):
         folder = self._folder()
         if files and folder is not None and self.robot is not None:
             try:
-                p = program_from_yaml((folder / files[0]).read_text(encoding="utf-8"), self.robot,
-                                      str(folder / files[0]), robot_file=self._robot_file())
+                p = program_from_yaml(
+                    (folder / files[0]).read_text(encoding="utf-8"),
+                    self.robot,
+                    str(folder / files[0]),
+                    robot_file=self._robot_file(),
+                )
             except (ValueError, OSError):
                 return
             self.doc.replace_with(p)
@@ -334,12 +349,20 @@ class ProgramPanel(Panel):
                 doc.version += 1
             self._sync()
             if action in ("up", "down", "rename"):
-                self.wp_select.value = doc.waypoints[i if action == "rename" else max(0, min(
-                    len(doc.waypoints) - 1, i - 1 if action == "up" else i + 1))].name
+                self.wp_select.value = doc.waypoints[
+                    i if action == "rename" else max(0, min(len(doc.waypoints) - 1, i - 1 if action == "up" else i + 1))
+                ].name
 
     # --- moves ------------------------------------------------------------------------------------------------------
-    def add_move(self, kind: str, to: str, profile: str = "quintic", duration: float | None = None,
-                 speed_pct: float | None = None, dwell: float = 0.0) -> bool:
+    def add_move(
+        self,
+        kind: str,
+        to: str,
+        profile: str = "quintic",
+        duration: float | None = None,
+        speed_pct: float | None = None,
+        dwell: float = 0.0,
+    ) -> bool:
         """Append a move (exactly one of duration [s] or speed_pct [%])."""
         with self.doc.lock:
             if to not in {w.name for w in self.doc.waypoints}:
@@ -367,8 +390,9 @@ class ProgramPanel(Panel):
             if kind is None or profile is None or timing is None or value is None or dwell is None:
                 self._say("program.bad_value")
                 return
-            self.add_move(kind, to, profile, value if timing == "duration" else None,
-                          value if timing == "speed" else None, dwell)
+            self.add_move(
+                kind, to, profile, value if timing == "duration" else None, value if timing == "speed" else None, dwell
+            )
 
     def _on_move_action(self, event: viser.GuiEvent) -> None:
         action = option_key(event.target.value, self.move_actions)
