@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import signal
+import sys
 import threading
 import time
 
@@ -23,6 +24,11 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ign
     p.add_argument("--lang", default=os.environ.get("PENDANT_LANG", "en"), choices=["en", "zh"],
                    help="default interface language (env PENDANT_LANG)")
     p.add_argument("--robot", help="file selected when a browser opens (a key as listed in the picker)")
+    p.add_argument("--password", default=os.environ.get("PENDANT_PASSWORD"),
+                   help="browsers must sign in with this password (env PENDANT_PASSWORD)")
+    p.add_argument("--presenter-password", default=os.environ.get("PENDANT_PRESENTER_PASSWORD"),
+                   help="with --shared: only who signs in with this password drives, everyone else watches "
+                   "(env PENDANT_PRESENTER_PASSWORD)")
     p.set_defaults(run=run)
 
 
@@ -30,8 +36,13 @@ def run(args: argparse.Namespace) -> int:
     from app.ui.server import PendantServer
 
     t0 = time.perf_counter()
-    server = PendantServer(args.paths or None, host=args.host, port=args.port, shared=args.shared, lang=args.lang,
-                           default=args.robot)
+    try:
+        server = PendantServer(args.paths or None, host=args.host, port=args.port, shared=args.shared,
+                               lang=args.lang, default=args.robot, password=args.password,
+                               presenter_password=args.presenter_password)
+    except ValueError as e:
+        print(f"pendant serve: {e}", file=sys.stderr)
+        return 2
     n = len(server.library.keys())
     print(f"Pendant: {n} robot files, serving at {server.url} (ready in {time.perf_counter() - t0:.2f} s)", flush=True)
     done = threading.Event()

@@ -8,7 +8,7 @@ import sys
 from . import pick_robot
 
 
-def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
     p = sub.add_parser(
         name,
         help="run a teach program headless and write its trajectory as CSV",

@@ -19,7 +19,7 @@ All values are SI (s, rad, m); the CSV writer converts to the robot file's units
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -110,7 +110,7 @@ def interpolate(times: Array, q: Array, t: float) -> Array:
 
 # --- durations -------------------------------------------------------------------------------------------------------
 def movej_duration(robot: Robot, q0: Array, q1: Array, speed_pct: float, profile: str) -> float:
-    """Seconds for a MoveJ at speed_pct [%] of qd_max, the slowest joint peaking at that speed (0 when no joint moves)."""
+    """Seconds for a MoveJ at speed_pct [%] of qd_max: the slowest joint peaks at that speed (0 if nothing moves)."""
     frac = speed_pct / 100.0
     times = np.abs(np.asarray(q1) - np.asarray(q0)) * PEAK_FACTOR[profile] / (frac * robot.qd_max)
     return float(np.max(times)) if times.size else 0.0
@@ -210,7 +210,11 @@ def _sample_move(
         if T <= 0:
             return np.zeros(1), q0[None].copy(), np.zeros((1, n)), np.zeros((1, n))
         t = _times(T, rate, steps)
-        fn = {"quintic": jtraj, "trapezoidal": trapezoidal, "linear": linear}[move.profile]
+        fn: Callable[[Array, Array, Array], tuple[Array, Array, Array]] = {
+            "quintic": jtraj,
+            "trapezoidal": trapezoidal,
+            "linear": linear,
+        }[move.profile]
         q, qd, qdd = fn(q0, q1, t)
         return t, q, qd, qdd
     # MoveL
@@ -272,7 +276,8 @@ class Timeline:
         """Every robot's q at a playhead position; robots without samples keep `current`."""
         s = self.phase(position)
         return [
-            np.array(c, dtype=np.float64) if q is None else interpolate(self.t, q, s) for q, c in zip(self.q, current)
+            np.array(c, dtype=np.float64) if q is None else interpolate(self.t, q, s)
+            for q, c in zip(self.q, current, strict=True)
         ]
 
 
@@ -304,9 +309,9 @@ def trajectory_csv(robot: Robot, traj: Trajectory) -> str:
     ju = [_unit(A) if r else L for r in robot.is_revolute]
     names = [nm or f"q{j + 1}" for j, nm in enumerate(robot.joint_names)]
     header = ["t_s"]
-    header += [f"q_{nm}_{u}" for nm, u in zip(names, ju)]
-    header += [f"qd_{nm}_{u}_per_s" for nm, u in zip(names, ju)]
-    header += [f"qdd_{nm}_{u}_per_s2" for nm, u in zip(names, ju)]
+    header += [f"q_{nm}_{u}" for nm, u in zip(names, ju, strict=True)]
+    header += [f"qd_{nm}_{u}_per_s" for nm, u in zip(names, ju, strict=True)]
+    header += [f"qdd_{nm}_{u}_per_s2" for nm, u in zip(names, ju, strict=True)]
     header += [f"x_{L}", f"y_{L}", f"z_{L}", f"roll_{A}", f"pitch_{A}", f"yaw_{A}"]
     T = fk(robot, traj.q)
     T = T[None] if T.ndim == 2 else T

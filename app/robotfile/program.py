@@ -234,7 +234,7 @@ def program_from_yaml(text: str, robot: Robot, file: str = "<text>", *, robot_fi
         )
     name = _name(top["program"]) if "program" in top else Path(file).name.removesuffix(SUFFIX)
     description = top["description"].text() if "description" in top else ""
-    rows = [(j.kind, (float(lo), float(hi))) for j, (lo, hi) in zip(robot.active_joints, robot.qlim)]
+    rows = [(j.kind, (float(lo), float(hi))) for j, (lo, hi) in zip(robot.active_joints, robot.qlim, strict=True)]
 
     waypoints: list[Waypoint] = []
     first: dict[str, str] = {}
@@ -323,7 +323,7 @@ def program_to_yaml(program: Program, robot: Robot, *, header: str | None = None
     if program.waypoints:
         out.append("waypoints:")
         for w in program.waypoints:
-            q = ", ".join(format_number(float(v), float(s)) for v, s in zip(w.q, scale))
+            q = ", ".join(format_number(float(v), float(s)) for v, s in zip(w.q, scale, strict=True))
             out.append(f"  - {{name: {format_text(w.name)}, q: [{q}]}}")
     else:
         out.append("waypoints: []")

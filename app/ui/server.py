@@ -14,7 +14,8 @@ from pathlib import Path
 import viser
 from viser import _messages
 
-from .i18n import DEFAULT_LANGUAGE, check_language
+from .access import Access, SignInBox
+from .i18n import DEFAULT_LANGUAGE, Translator, check_language
 from .library import Entry, Library
 from .session import Session
 from .state import RobotState
@@ -65,9 +66,14 @@ class PendantServer:
         lang: str = DEFAULT_LANGUAGE,
         watch: bool = True,
         default: str | None = None,
+        password: str | None = None,
+        presenter_password: str | None = None,
     ) -> None:
         self.lang = check_language(lang)
         self.shared = shared
+        if presenter_password and not shared:
+            raise ValueError("a presenter password only makes sense with --shared (one robot state for every browser)")
+        self.access = Access(password or None, presenter_password or None)
         self.library = Library.from_paths(paths if paths is not None else default_robot_paths())
         self.default_key = default if default is not None else self.library.default_key()
         self.viser = viser.ViserServer(host=host, port=port, verbose=False)
@@ -111,12 +117,22 @@ class PendantServer:
             state.load(entry)
 
     def _on_connect(self, client: viser.ClientHandle) -> None:
+        if self.access.open:
+            self._start_session(client, self.access.default_role())
+        else:
+            SignInBox(client, self.access, Translator(self.lang), lambda role: self._start_session(client, role))
+
+    def _start_session(self, client: viser.ClientHandle, role: str) -> None:
+        """Build the pendant for a browser that may see it (signed in, or no password set)."""
         state = self.shared_state
         if state is None:
             state = RobotState()
             self._load_default(state)
-        session = Session(self, client, state, self.lang)
+        session = Session(self, client, state, self.lang, role=role)
         with self._sessions_lock:
+            if client.client_id not in self.viser.get_clients():  # it left while signing in
+                session.close()
+                return
             self.sessions[client.client_id] = session
 
     def _on_disconnect(self, client: viser.ClientHandle) -> None:

@@ -31,7 +31,9 @@ if TYPE_CHECKING:
 class Session:
     """The GUI and scene of one client."""
 
-    def __init__(self, server: PendantServer, client: viser.ClientHandle, state: RobotState, lang: str) -> None:
+    def __init__(
+        self, server: PendantServer, client: viser.ClientHandle, state: RobotState, lang: str, role: str = "user"
+    ) -> None:
         self.server = server
         self.client = client
         self.state = state
@@ -41,7 +43,7 @@ class Session:
         self.panels: list[Panel] = []
         # State a panel keeps across GUI rebuilds (a language switch rebuilds every widget): panel name -> anything.
         self.panel_state: dict[str, object] = {}
-        self.read_only = False
+        self.role = role  # "user", "presenter" or "watcher" (see access.py)
         self._lock = threading.RLock()
         self._pending = threading.Lock()
         self._rendering = False
@@ -108,6 +110,16 @@ class Session:
             if self.view is not None:
                 self.view.set_toggles(toggles)
                 self.view.update(self.snapshot.q)
+
+    @property
+    def read_only(self) -> bool:
+        """A watcher sees the shared robot but every change it sends is refused."""
+        return self.role == "watcher"
+
+    def promote(self, role: str) -> None:
+        """After a presenter sign-in: rebuild the widgets with the new rights (the scene stays)."""
+        self.role = role
+        self.rebuild(scene=False)
 
     # --- driving the state --------------------------------------------------------------------------------------
     def set_q(self, robot: int, q: np.ndarray) -> None:

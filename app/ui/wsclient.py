@@ -68,13 +68,16 @@ class WireClient:
         self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value if value is not None else True}})
 
     # --- reading ----------------------------------------------------------------------------------------------
-    def find_gui(self, label_prefix: str) -> str:
-        """uuid of the GUI component labelled exactly label_prefix, else of the first whose label starts with it."""
+    def find_gui(self, label_prefix: str, kind: str | None = None) -> str:
+        """uuid of the GUI component labelled exactly label_prefix, else of the first whose label starts with it;
+        folders are skipped, and kind (e.g. "GuiButtonMessage") narrows the search to one widget type."""
         with self._cond:
-            for uuid, props in self.gui.items():
+            items = [(u, p) for u, p in self.gui.items()
+                     if p.get("type") != "GuiFolderMessage" and (kind is None or p.get("type") == kind)]
+            for uuid, props in items:
                 if props.get("label") == label_prefix:
                     return uuid
-            for uuid, props in self.gui.items():
+            for uuid, props in items:
                 label = props.get("label")
                 if isinstance(label, str) and label.startswith(label_prefix):
                     return uuid

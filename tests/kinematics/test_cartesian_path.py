@@ -16,16 +16,16 @@ ROBOTS = Path(__file__).resolve().parents[2] / "robots"
 
 
 @pytest.fixture(scope="module")
-def cartesian():  # type: ignore[no-untyped-def]
+def cartesian():
     return load_robot(ROBOTS / "cartesian.yaml")
 
 
 @pytest.fixture(scope="module")
-def scara():  # type: ignore[no-untyped-def]
+def scara():
     return load_robot(ROBOTS / "scara.yaml")
 
 
-def test_seed_line_solves_every_sample(cartesian) -> None:  # type: ignore[no-untyped-def]
+def test_seed_line_solves_every_sample(cartesian) -> None:
     # The seed: ctraj(transl(300, 0, 150), transl(300, 200, 150), 100) mm, identity rotation, solved with the robot's
     # position + yaw mask. DESIGN.md section 2: q1 ("X") moves the tool along world +y, q2 ("Y") along +x, q3 along z,
     # and the tool is at (300, 0, 0) at q = 0, so the line is q1: 0 -> 200 mm, q2 = 0 (its inclusive lower limit),
@@ -36,13 +36,13 @@ def test_seed_line_solves_every_sample(cartesian) -> None:  # type: ignore[no-un
     assert res.q.shape == (100, 4)
     np.testing.assert_allclose(res.q[:, 0], Ts[:, 1, 3], atol=1e-8)
     np.testing.assert_allclose(res.q[:, 1:], np.tile([0.0, 0.15, 0.0], (100, 1)), atol=1e-8)
-    for T, q in zip(Ts, res.q):
+    for T, q in zip(Ts, res.q, strict=True):
         np.testing.assert_allclose(fk(cartesian, q)[:3, 3], T[:3, 3], atol=1e-8)
         assert cartesian.within_limits(q)
     assert np.all(np.diff(res.q[:, 0]) >= -1e-12)  # monotonic along the line: no back-and-forth
 
 
-def test_out_of_reach_stops_at_the_sample_and_names_the_joint(cartesian) -> None:  # type: ignore[no-untyped-def]
+def test_out_of_reach_stops_at_the_sample_and_names_the_joint(cartesian) -> None:
     # y runs 0 -> 600 mm; X (which moves along y) ends at 500 mm, so the first sample past y = 500 fails.
     Ts = ctraj(transl(0.3, 0.0, 0.15), transl(0.3, 0.6, 0.15), 50)
     res = cartesian_path(cartesian, Ts, np.zeros(4))
@@ -54,7 +54,7 @@ def test_out_of_reach_stops_at_the_sample_and_names_the_joint(cartesian) -> None
     assert f"sample {k}" in res.reason and "out of reach" in res.reason and "X" in res.reason
 
 
-def test_revolute_joint_does_not_wrap_silently(scara) -> None:  # type: ignore[no-untyped-def]
+def test_revolute_joint_does_not_wrap_silently(scara) -> None:
     # An arc about the base that takes J1 from 170° past 180°: within the ±180° limits the only solution for the
     # later samples is near -180°, a 360° jump; the path must stop there and say so instead of jumping.
     q0 = scara.from_file_units([170.0, 20.0, 0.0, 50.0])
@@ -71,7 +71,7 @@ def test_revolute_joint_does_not_wrap_silently(scara) -> None:  # type: ignore[n
     assert "J1" in res.reason and ("jump" in res.reason or "limit" in res.reason)
 
 
-def test_prismatic_limit_is_reported(scara) -> None:  # type: ignore[no-untyped-def]
+def test_prismatic_limit_is_reported(scara) -> None:
     # Straight down: J4 (prismatic, 0 .. 180 mm) runs out at 180 mm.
     q0 = scara.from_file_units([30.0, 0.0, 60.0, 50.0])
     T0 = fk(scara, q0)
@@ -83,14 +83,14 @@ def test_prismatic_limit_is_reported(scara) -> None:  # type: ignore[no-untyped-
     assert np.all(res.q[:, 3] <= scara.qlim[3, 1])
 
 
-def test_jump_threshold_is_honoured(cartesian) -> None:  # type: ignore[no-untyped-def]
+def test_jump_threshold_is_honoured(cartesian) -> None:
     # Two samples 200 mm apart with max_step 1 mm: the solution exists but the step is a jump.
     Ts = np.array([transl(0.3, 0.0, 0.15), transl(0.3, 0.2, 0.15)])
     res = cartesian_path(cartesian, Ts, np.array([0.0, 0.0, 0.15, 0.0]), max_step=0.001)
     assert not res.success and res.failed_index == 1 and "jump" in res.reason
 
 
-def test_bad_arguments(cartesian) -> None:  # type: ignore[no-untyped-def]
+def test_bad_arguments(cartesian) -> None:
     with pytest.raises(ValueError, match="shape"):
         cartesian_path(cartesian, np.eye(4), np.zeros(4))
     with pytest.raises(ValueError, match="q0"):

@@ -33,16 +33,16 @@ SEED = ROBOTS / "scara_seed.program.yaml"
 
 
 @pytest.fixture(scope="module")
-def scara():  # type: ignore[no-untyped-def]
+def scara():
     return load_robot(ROBOTS / "scara.yaml")
 
 
 @pytest.fixture(scope="module")
-def cartesian():  # type: ignore[no-untyped-def]
+def cartesian():
     return load_robot(ROBOTS / "cartesian.yaml")
 
 
-def sample_program(robot) -> Program:  # type: ignore[no-untyped-def]
+def sample_program(robot) -> Program:
     deg = math.pi / 180
     return Program(
         name="pick and place",
@@ -63,13 +63,13 @@ def sample_program(robot) -> Program:  # type: ignore[no-untyped-def]
 
 
 # --- the file format -----------------------------------------------------------------------------------------------
-def test_round_trip(tmp_path: Path, scara) -> None:  # type: ignore[no-untyped-def]
+def test_round_trip(tmp_path: Path, scara) -> None:
     p = sample_program(scara)
     path = save_program(tmp_path / "pick.program.yaml", p, scara)
     back = program_from_yaml(path.read_text(), scara, str(path))
     assert back.name == p.name and back.start == "a" and back.robot_file == "scara.yaml"
     assert back.waypoint_names == p.waypoint_names
-    for w0, w1 in zip(p.waypoints, back.waypoints):
+    for w0, w1 in zip(p.waypoints, back.waypoints, strict=True):
         np.testing.assert_allclose(w1.q, w0.q, rtol=0, atol=1e-15)  # shortest exact decimals in deg / mm
     assert back.moves == p.moves  # Move equality ignores the line it was read from
     assert program_to_yaml(back, scara) == path.read_text()  # stable text
@@ -93,7 +93,7 @@ def test_load_program_resolves_its_robot() -> None:
         (lambda s: s.replace("moves:\n", "moves:\n  - MoveJ: {to: seed_start, duration: 1\n"), 13, "YAML syntax"),
     ],
 )
-def test_errors_name_file_and_line(tmp_path: Path, scara, edit, line, words) -> None:  # type: ignore[no-untyped-def]
+def test_errors_name_file_and_line(tmp_path: Path, scara, edit, line, words) -> None:
     text = SEED.read_text()
     path = tmp_path / "bad.program.yaml"
     path.write_text(edit(text))
@@ -105,17 +105,17 @@ def test_errors_name_file_and_line(tmp_path: Path, scara, edit, line, words) -> 
     assert words in msg
 
 
-def test_wrong_robot_is_refused(scara) -> None:  # type: ignore[no-untyped-def]
-    with pytest.raises(RobotFileError, match="for robot file 'scara.yaml', not 'fanuc.yaml'"):
+def test_wrong_robot_is_refused(scara) -> None:
+    with pytest.raises(RobotFileError, match=r"for robot file 'scara\.yaml', not 'fanuc\.yaml'"):
         program_from_yaml(SEED.read_text(), scara, "seed", robot_file="fanuc.yaml")
 
 
-def test_crash_mid_save_leaves_the_old_file(tmp_path: Path, scara, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+def test_crash_mid_save_leaves_the_old_file(tmp_path: Path, scara, monkeypatch) -> None:
     path = tmp_path / "keep.program.yaml"
     shutil.copy(SEED, path)
     before = path.read_bytes()
 
-    def crash(src, dst):  # type: ignore[no-untyped-def]
+    def crash(src, dst):
         raise OSError("simulated power cut during rename")
 
     monkeypatch.setattr(os, "replace", crash)
@@ -126,12 +126,12 @@ def test_crash_mid_save_leaves_the_old_file(tmp_path: Path, scara, monkeypatch) 
     load_program(path, scara)  # and it still loads
 
 
-def test_invalid_program_is_not_written(tmp_path: Path, scara) -> None:  # type: ignore[no-untyped-def]
+def test_invalid_program_is_not_written(tmp_path: Path, scara) -> None:
     path = tmp_path / "keep.program.yaml"
     shutil.copy(SEED, path)
     before = path.read_bytes()
     p = sample_program(scara)
-    bad = dataclasses.replace(p, waypoints=(Waypoint("a", np.array([0.0, 0.0, 0.0, 0.5])),) + p.waypoints[1:])
+    bad = dataclasses.replace(p, waypoints=(Waypoint("a", np.array([0.0, 0.0, 0.0, 0.5])), *p.waypoints[1:]))
     with pytest.raises(ValueError, match="limits"):
         save_program(path, bad, scara)
     assert path.read_bytes() == before
@@ -146,7 +146,7 @@ def test_safe_file_names() -> None:
 
 
 # --- plan ----------------------------------------------------------------------------------------------------------
-def test_seed_program_is_the_seed_linspace(scara) -> None:  # type: ignore[no-untyped-def]
+def test_seed_program_is_the_seed_linspace(scara) -> None:
     program, _ = load_program(SEED, scara)
     traj = plan(scara, program, program.waypoint("seed_start").q, steps=100)
     expected = np.linspace([30, 0, 60, 0], [90, 45, 90, 160], 100)  # MATLAB: linspace per joint, 100 steps
@@ -155,7 +155,7 @@ def test_seed_program_is_the_seed_linspace(scara) -> None:  # type: ignore[no-un
     assert traj.segments[0].t1 == 2.0 and traj.markers == ((2.0, "seed_end"),)
 
 
-def test_speed_percent_durations(scara) -> None:  # type: ignore[no-untyped-def]
+def test_speed_percent_durations(scara) -> None:
     # SCARA qd_max defaults: 180°/s revolute, 250 mm/s prismatic. From a to b: ΔJ1 = 60°, ΔJ4 = 160 mm.
     # At 50 %: J1 needs 60 · 1.875 / 90 = 1.25 s, J4 160 · 1.875 / 125 = 2.4 s -> 2.4 s (quintic peak 1.875 Δ/T).
     p = sample_program(scara)
@@ -171,10 +171,10 @@ def test_speed_percent_durations(scara) -> None:  # type: ignore[no-untyped-def]
     assert np.max(peak) == pytest.approx(0.5, rel=1e-3)
 
 
-def test_plan_endpoints_dwell_and_segments(scara) -> None:  # type: ignore[no-untyped-def]
+def test_plan_endpoints_dwell_and_segments(scara) -> None:
     p = sample_program(scara)
     traj = plan(scara, p, p.waypoint("a").q)
-    s0, s1, s2 = traj.segments
+    s0, s1, _s2 = traj.segments
     assert s0.t0 == 0 and s0.t1 == pytest.approx(2.0)
     assert s1.t_end - s1.t1 == pytest.approx(0.5)  # the dwell
     np.testing.assert_allclose(traj.q[s0.i1], p.waypoint("b").q, atol=1e-12)
@@ -187,7 +187,7 @@ def test_plan_endpoints_dwell_and_segments(scara) -> None:  # type: ignore[no-un
     np.testing.assert_allclose(traj.at(1.0), traj.q[np.argmin(np.abs(traj.t - 1.0))], atol=1e-12)
 
 
-def test_movel_reports_the_move_and_sample(cartesian) -> None:  # type: ignore[no-untyped-def]
+def test_movel_reports_the_move_and_sample(cartesian) -> None:
     # Along the seed's line X (q1) moves the tool along world y (DESIGN.md section 2).
     mm = 1e-3
     s_q, e_q = np.array([0.0, 0.0, 150 * mm, 0.0]), np.array([200 * mm, 0.0, 150 * mm, 0.0])
@@ -204,7 +204,7 @@ def test_movel_reports_the_move_and_sample(cartesian) -> None:  # type: ignore[n
     assert traj.duration == pytest.approx(1.5 * 0.2 / cartesian.v_max)  # ctraj's trapezoid peaks at 1.5 × mean
 
 
-def test_movel_through_the_unreachable_core_reports_move_and_sample(scara) -> None:  # type: ignore[no-untyped-def]
+def test_movel_through_the_unreachable_core_reports_move_and_sample(scara) -> None:
     # SCARA links 400 and 250 mm: the tool cannot come closer than 150 mm to the J1 axis. Waypoint b is a turned by
     # 180° about that axis, so the straight line from a to b passes through the axis: out of reach mid-way.
     deg = math.pi / 180
@@ -228,7 +228,7 @@ def test_movel_through_the_unreachable_core_reports_move_and_sample(scara) -> No
     assert e.sample_index > 0  # the first samples, near a, are solved
 
 
-def test_csv_columns(scara) -> None:  # type: ignore[no-untyped-def]
+def test_csv_columns(scara) -> None:
     program, _ = load_program(SEED, scara)
     traj = plan(scara, program, program.waypoint("seed_start").q, steps=5)
     rows = list(csv.reader(trajectory_csv(scara, traj).splitlines()))
@@ -238,7 +238,7 @@ def test_csv_columns(scara) -> None:  # type: ignore[no-untyped-def]
 
 
 # --- the CLI -------------------------------------------------------------------------------------------------------
-def test_cli_traj_writes_csv(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+def test_cli_traj_writes_csv(tmp_path: Path, capsys) -> None:
     out = tmp_path / "seed.csv"
     assert main(["traj", str(ROBOTS / "scara.yaml"), str(SEED), "--steps", "100", "--csv", str(out)]) == 0
     rows = list(csv.DictReader(out.read_text().splitlines()))
@@ -253,6 +253,6 @@ def test_cli_traj_writes_csv(tmp_path: Path, capsys) -> None:  # type: ignore[no
     assert "100 samples" in capsys.readouterr().out
 
 
-def test_cli_traj_reports_errors(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+def test_cli_traj_reports_errors(tmp_path: Path, capsys) -> None:
     assert main(["traj", str(ROBOTS / "fanuc.yaml"), str(SEED)]) == 1
     assert "scara_seed.program.yaml:5: robot:" in capsys.readouterr().err

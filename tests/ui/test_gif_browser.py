@@ -58,7 +58,7 @@ def browser_page(tmp_path: Path) -> Iterator[object]:
             context.close()
 
 
-def test_gif_of_a_short_playback(browser_page) -> None:  # type: ignore[no-untyped-def]
+def test_gif_of_a_short_playback(browser_page) -> None:
     page = browser_page
     server = PendantServer([ROBOTS], port=0, watch=False, default="scara.yaml")
     try:

@@ -30,7 +30,7 @@ class FakeClock:
         self.now += dt
 
 
-def panels(session):  # type: ignore[no-untyped-def]
+def panels(session):
     program = next(p for p in session.panels if isinstance(p, ProgramPanel))
     playback = next(p for p in session.panels if isinstance(p, PlaybackPanel))
     return program, playback
@@ -72,6 +72,7 @@ def test_player_paced_by_clock() -> None:
 def test_two_second_program_plays_to_the_end(server: PendantServer) -> None:
     client, session = connect(server)
     program, playback = panels(session)
+    assert session.snapshot.scene is not None
     robot = session.snapshot.scene.robots[0].robot
     clock = FakeClock()
     playback.clock = clock
@@ -135,6 +136,7 @@ def test_walker_gait_loops_forward_and_back(walker_server: PendantServer) -> Non
     client, session = connect(walker_server)
     _, playback = panels(session)
     scene = session.snapshot.scene
+    assert scene is not None
     gait = scene.motion("gait")
     assert playback.source is not None and playback.source.key == "motion:gait"  # the default for this scene
     D = gait.duration  # 1.9 s: 20 frames 0.1 s apart

@@ -60,7 +60,11 @@ def compute(client: WireClient, panel: ws.WorkspacePanel, samples: str) -> ws.Re
     assert wait_until(lambda: store.settings.samples == samples)
     client.click(uid(panel.compute))
     assert wait_until(lambda: store.job is None and store.settings.robot in store.results, 20)
-    return store.results[store.settings.robot]
+    result = store.results[store.settings.robot]
+    # the panel shows it, and the browser has every point drawn
+    assert wait_until(lambda: panel.stats.content.startswith("**") and not panel.compute.disabled)
+    assert client.wait_for(lambda: sum(len(v) for v in sent(client).values()) == result.drawn)
+    return result
 
 
 @pytest.fixture

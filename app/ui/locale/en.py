@@ -194,4 +194,12 @@ MESSAGES: dict[str, str] = {
     "playback.gif_failed": "GIF failed: {reason}",
     "playback.loaded": "{name}: {seconds} s",
     "playback.nothing": "Nothing loaded to export.",
+    "access.title": "Sign in",
+    "access.presenter_title": "Presenter sign-in",
+    "access.intro": "This pendant is protected by a password.",
+    "access.password": "Password",
+    "access.password_hint": "Ask your teacher or lab administrator",
+    "access.sign_in": "Sign in",
+    "access.wrong": "Wrong password.",
+    "access.watching": "You are watching: only the presenter can move the robot.",
 }

@@ -194,4 +194,12 @@ MESSAGES: dict[str, str] = {
     "playback.gif_failed": "GIF 生成失败：{reason}",
     "playback.loaded": "{name}：{seconds} s",
     "playback.nothing": "没有可导出的内容。",
+    "access.title": "登录",
+    "access.presenter_title": "演示者登录",
+    "access.intro": "此示教器受密码保护。",
+    "access.password": "密码",
+    "access.password_hint": "请向老师或实验室管理员索取",
+    "access.sign_in": "登录",
+    "access.wrong": "密码错误。",
+    "access.watching": "您正在观看：只有演示者可以移动机器人。",
 }

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .access import AccessPanel
 from .base import Panel
 from .jog import JogPanel
 from .picker import PickerPanel
@@ -14,7 +15,7 @@ from .workspace import WorkspacePanel
 
 # Order of the folders in the control panel.
 PANELS: tuple[type[Panel], ...] = (
-    PickerPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel, WorkspacePanel
+    AccessPanel, PickerPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel, WorkspacePanel
 )
 
 __all__ = ["PANELS", "Panel"]

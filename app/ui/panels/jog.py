@@ -28,7 +28,8 @@ AXIS_LABELS = ("X", "Y", "Z", "Rx", "Ry", "Rz")
 class JogPanel(Panel):
     def build(self, snap: Snapshot) -> None:
         self.robots: list[Robot] = [] if snap.scene is None else [sr.robot for sr in snap.scene.robots]
-        if not self.robots:
+        if not self.robots or self.session.read_only:
+            self.robots = []
             return
         tr, gui = self.tr, self.gui
         self._busy = threading.Lock()

@@ -116,7 +116,7 @@ class Source:
 
 
 class PlaybackPanel(Panel):
-    clock: Clock = staticmethod(time.monotonic)  # type: ignore[assignment]  # tests set a fake clock per panel
+    clock: Clock = staticmethod(time.monotonic)  # tests set a fake clock per panel
 
     def build(self, snap: Snapshot) -> None:
         self._lock = threading.RLock()
@@ -139,8 +139,8 @@ class PlaybackPanel(Panel):
             self.source_options[tr("playback.motion", name=m.name)] = f"motion:{m.name}"
         saved = self.session.panel_state.get(STATE_KEY)
         saved_key = saved.get("source") if isinstance(saved, dict) else None
-        default = (
-            saved_key
+        default: str = (
+            str(saved_key)
             if saved_key in self.source_options.values()
             else (f"motion:{snap.scene.motions[0].name}" if snap.scene.motions else "program")
         )
@@ -447,7 +447,7 @@ class PlaybackPanel(Panel):
                 "°" if r and robot.units.angle == "deg" else (robot.units.angle if r else robot.units.length)
                 for r in robot.is_revolute
             ]
-            labels += [f"{prefix}{nm} [{u}]" for nm, u in zip(robot.joint_names, units)]
+            labels += [f"{prefix}{nm} [{u}]" for nm, u in zip(robot.joint_names, units, strict=True)]
         titles = (self.tr("playback.plot_q"), self.tr("playback.plot_qd"), self.tr("playback.plot_qdd"))
         with self.plot_folder:
             for d in range(3):

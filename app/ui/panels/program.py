@@ -90,19 +90,19 @@ def cap_uploads(gui: viser.GuiApi, uuid: str, limit: int, refused: Callable[[str
         caps = {}
         setattr(gui, _CAPS_ATTR, caps)
         conn = gui._websock_interface
-        handlers = conn._incoming_handlers
+        handlers: Any = conn._incoming_handlers  # viser's private handler lists: ours replaces its own entry
         start_orig = gui._handle_file_transfer_start
         part_orig = gui._handle_file_transfer_part
         states = gui._current_file_upload_states
 
-        def on_start(client_id: int, msg: _messages.FileTransferStartUpload) -> None:
+        def on_start(client_id: Any, msg: _messages.FileTransferStartUpload) -> None:
             cap = caps.get(msg.source_component_uuid)
             if cap is not None and msg.size_bytes > cap[0]:
                 cap[1](msg.filename, int(msg.size_bytes))
                 return
             start_orig(client_id, msg)
 
-        def on_part(client_id: int, msg: _messages.FileTransferPart) -> None:
+        def on_part(client_id: Any, msg: _messages.FileTransferPart) -> None:
             cap = caps.get(msg.source_component_uuid or "")
             st = states.get(msg.transfer_uuid)
             if cap is not None and st is not None and st["transferred_bytes"] + len(msg.content) > cap[0]:

@@ -86,9 +86,10 @@ class TeachPanel(Panel):
             s = gui.add_slider(
                 f"{joint.name} ({kind}, {unit})", min=lo, max=hi, step=step, marks=((lo, f"{lo:.4g}"), (hi, f"{hi:.4g}")),
                 initial_value=float(np.clip(qf[j], lo, hi)), hint=tr("teach.slider_hint", lo=f"{lo:g}", hi=f"{hi:g}"),
+                disabled=self.session.read_only,
             )
             s.on_update(lambda ev, i=i, j=j: self._on_slider(i, j))
-            b = gui.add_button_group(" ", ["−", "+"])
+            b = gui.add_button_group(" ", ["−", "+"], visible=not self.session.read_only)
             b.on_click(lambda ev, i=i, j=j: self._on_step(i, j, ev))
             sliders.append(s)
             steps.append(b)

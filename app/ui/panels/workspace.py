@@ -1,8 +1,8 @@
 """The workspace panel: sample a robot's workspace on a worker thread and stream the point cloud into this tab's scene.
 
 Widgets: sample count (presets 1k … 2M), colour by height / manipulability / joint-limit distance, point size,
-show/hide, which robot (scenes), Compute / Cancel with a progress bar, a slab cross-section, a "reachable?" readout for a
-typed target, PLY / CSV download, and the cloud's statistics.
+show/hide, which robot (scenes), Compute / Cancel with a progress bar, a slab cross-section, a "reachable?" readout
+for a typed target, PLY / CSV download, and the cloud's statistics.
 
 Threads. Compute starts one worker thread (at most one a tab). app.kinematics.workspace calls back after every chunk;
 the worker keeps the chunk's share of an evenly spread subsample of at most MAX_POINTS points and sends what it has
@@ -32,7 +32,7 @@ import re
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -110,18 +110,20 @@ class Coalescer:
 
 @dataclass
 class Settings:
-    """What the widgets chose (stable keys, not labels). Lengths in file units of the first robot."""
+    """What the widgets chose (stable keys, not labels). Lengths in file units of the first robot; the first panel
+    built on a store sizes point_size, slice_half and target to the robot (`sized`)."""
 
     samples: str = DEFAULT_SAMPLES
     color: str = "height"
-    point_size: float | None = None
+    point_size: float = 4.0
     visible: bool = True
     robot: int = 0
     slice_on: bool = False
     slice_axis: int = 2
     slice_centre: float = 0.0
-    slice_half: float | None = None
-    target: tuple[float, float, float] | None = None
+    slice_half: float = 50.0
+    target: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    sized: bool = False
 
 
 @dataclass(eq=False)
@@ -188,7 +190,7 @@ class WorkspaceStore:
     # --- computing ------------------------------------------------------------------------------------------------
     def slab_m(self) -> tuple[int, float, float] | None:
         s = self.settings
-        if not s.slice_on or s.slice_half is None:
+        if not s.slice_on:
             return None
         return (s.slice_axis, s.slice_centre * self.L, s.slice_half * self.L)
 
@@ -295,7 +297,7 @@ class WorkspaceStore:
         if panel is not None and not job.abandoned:
             panel.show_progress(fraction)
 
-    def _on_chunk(self, job: Job, start: int, points: np.ndarray, values: dict[str, np.ndarray]) -> None:
+    def _on_chunk(self, job: Job, start: int, points: np.ndarray, values: Mapping[str, np.ndarray]) -> None:
         a, b = np.searchsorted(job.keep, [start, start + points.shape[0]])
         sel = job.keep[a:b] - start
         p, v = points[sel], values[job.color][sel]
@@ -337,8 +339,7 @@ class WorkspaceStore:
 
     # --- drawing --------------------------------------------------------------------------------------------------
     def point_size_m(self) -> float:
-        ps = self.settings.point_size
-        return float(ps * self.L) if ps is not None else 0.004
+        return float(self.settings.point_size * self.L)
 
     def request_redraw(self, robots: list[int] | None = None) -> None:
         """Redraw these robots' clouds (default: all) with the current settings, on the redraw thread."""
@@ -430,17 +431,16 @@ class WorkspacePanel(Panel):
         s = store.settings
         tr, gui, u, L = self.tr, self.gui, self.unit, self.L
         size = view.size
-        if s.point_size is None:
+        if not s.sized:
             s.point_size = self._snap_size(size / 300)
-        if s.slice_half is None:
             s.slice_half = float(np.round(size / 20 / L, 6))
-        if s.target is None:
             s.target = self._tool_target(s.robot)
+            s.sized = True
 
         self.color_options = {tr(f"workspace.color.{k}"): k for k in COLOR_KEYS}
         self.color_labels = {k: lab for lab, k in self.color_options.items()}
-        self.robot_options = {name: i for i, name in enumerate(self.names)}
-        self.axis_options = {a: i for i, a in enumerate(AXES)}
+        self.robot_options = {name: str(i) for i, name in enumerate(self.names)}
+        self.axis_options = {a: str(i) for i, a in enumerate(AXES)}
         lo_m, hi_m = POINT_SIZE_M
         span = 3 * size / L
         with gui.add_folder(tr("workspace.title"), expand_by_default=False):
@@ -553,23 +553,22 @@ class WorkspacePanel(Panel):
         assert store is not None
         with store.lock:
             r = store.results.get(store.settings.robot)
+            if not self._alive() or r is None or r.stats is None:
+                return
             axis = store.settings.slice_axis
-        if r is None or r.stats is None:
-            return
-        lo, hi = float(r.stats.bbox_min[axis]) / self.L, float(r.stats.bbox_max[axis]) / self.L
-        step = self.slice_centre.step
-        lo, hi = np.floor(lo / step) * step, np.ceil(hi / step) * step
-        if hi <= lo:
-            hi = lo + step
-        self.slice_centre.min, self.slice_centre.max = float(lo), float(hi)
-        v = self.slice_centre.value
-        if not lo <= v <= hi:
-            self.slice_centre.value = float(np.clip(v, lo, hi))  # runs _on_slice
+            step = self.slice_centre.step
+            lo = float(np.floor(r.stats.bbox_min[axis] / self.L / step) * step)
+            hi = float(np.ceil(r.stats.bbox_max[axis] / self.L / step) * step)
+            hi = max(hi, lo + step)
+            self.slice_centre.min, self.slice_centre.max = lo, hi
+            v = self.slice_centre.value
+            if not lo <= v <= hi:
+                self.slice_centre.value = float(np.clip(v, lo, hi))  # runs _on_slice
 
     # --- browser events (untrusted values) ---------------------------------------------------------------------------
     def _on_robot(self, event: viser.GuiEvent) -> None:
         assert self.store is not None and self.robot is not None
-        i = option_key(self.robot.value, self.robot_options)  # type: ignore[arg-type]
+        i = option_key(self.robot.value, self.robot_options)
         with self.store.lock:
             if i is None:
                 self.robot.value = self.names[self.store.settings.robot]
@@ -600,14 +599,15 @@ class WorkspacePanel(Panel):
             store.settings.color = key
             r = store.results.get(store.settings.robot)
             recompute = r is not None and key not in r.cloud.values and store.job is None
-            if recompute:
+            if r is not None and recompute:
                 store.settings.samples = next(
                     (lab for lab, n in SAMPLE_PRESETS.items() if n == r.cloud.points.shape[0]), store.settings.samples
                 )
                 self.samples.value = store.settings.samples
         if recompute:
+            label = self.color_labels[key]
             self._start()
-            self.stats.content = self.tr("workspace.recompute", value=self.color.value)
+            self.show_message(self.tr("workspace.recompute", value=label))
         else:
             store.request_redraw()
 
@@ -653,12 +653,12 @@ class WorkspacePanel(Panel):
                     w.value = v
                     return
                 vals.append(v)
-            before = (s.slice_on, s.slice_axis, s.slice_centre, s.slice_half)
+            before = (s.slice_axis, store.slab_m())
             s.slice_on = self.slice.value is True
             s.slice_axis = int(axis)
             s.slice_centre, s.slice_half = vals
-            changed = before != (s.slice_on, s.slice_axis, s.slice_centre, s.slice_half)
-            axis_changed = before[1] != s.slice_axis
+            changed = before[1] != store.slab_m()  # None while the slice is off: moving its sliders draws nothing
+            axis_changed = before[0] != s.slice_axis
         if axis_changed:
             self._slice_ranges()
         if changed:
@@ -676,7 +676,8 @@ class WorkspacePanel(Panel):
             if len(vals) != 3 or any(v is None for v in vals):
                 self.target.value = store.settings.target
                 return
-            store.settings.target = (float(vals[0]), float(vals[1]), float(vals[2]))  # type: ignore[arg-type]
+            x, y, z = (float(v) for v in vals if v is not None)
+            store.settings.target = (x, y, z)
         self.readout.request()
 
     def _on_use_tool(self, event: viser.GuiEvent) -> None:
@@ -717,60 +718,80 @@ class WorkspacePanel(Panel):
             self.session.client.send_file_download(f"{name}.{kind}", data)
 
     # --- showing ------------------------------------------------------------------------------------------------------
+    # Widgets are written from worker threads too. Every write happens under store.lock while this panel is the
+    # store's panel: close() takes the same lock, so once it returns nothing touches the removed widgets.
+    def _alive(self) -> bool:
+        return self.store is not None and self.store.panel is self
+
     def job_started(self) -> None:
-        self.compute.disabled = True
-        self.cancel.disabled = False
-        self.progress.value = 0.0
-        self.progress.visible = True
-        assert self.store is not None
-        job = self.store.job
-        if job is not None:
-            self.progress.value = round(100 * job.progress, 1)
-            self.stats.content = self.tr("workspace.running", n=f"{job.n:,}")
+        store = self.store
+        assert store is not None
+        with store.lock:
+            if not self._alive() or store.job is None:
+                return
+            self.compute.disabled = True
+            self.cancel.disabled = False
+            self.progress.visible = True
+            self.progress.value = round(100 * store.job.progress, 1)
+            self.stats.content = self.tr("workspace.running", n=f"{store.job.n:,}")
 
     def job_ended(self) -> None:
-        assert self.store is not None
-        with self.store.lock:
-            running = self.store.job is not None
-        if running:
-            return
-        self.compute.disabled = False
-        self.cancel.disabled = True
-        r = self.store.results.get(self.store.settings.robot)
-        self.progress.visible = r is not None  # the last run's 100 % (or where it was cancelled) stays in view
-        if r is not None:
-            self.progress.value = round(100 * r.fraction, 1)
-        self._slice_ranges()
-        self.show_stats()
+        store = self.store
+        assert store is not None
+        with store.lock:
+            if not self._alive() or store.job is not None:
+                return
+            self.compute.disabled = False
+            self.cancel.disabled = True
+            r = store.results.get(store.settings.robot)
+            self.progress.visible = r is not None  # the last run's 100 % (or where it was cancelled) stays in view
+            if r is not None:
+                self.progress.value = round(100 * r.fraction, 1)
+            self._slice_ranges()
+            self.show_stats()
         self.readout.request()
 
     def show_progress(self, fraction: float) -> None:
-        self.progress.value = round(100 * fraction, 1)
+        store = self.store
+        assert store is not None
+        with store.lock:
+            if self._alive():
+                self.progress.value = round(100 * fraction, 1)
+
+    def show_message(self, text: str) -> None:
+        store = self.store
+        assert store is not None
+        with store.lock:
+            if self._alive():
+                self.stats.content = text
 
     def show_stats(self) -> None:
         store = self.store
         assert store is not None
-        tr = self.tr
         with store.lock:
+            if not self._alive():
+                return
             i = store.settings.robot
+            if store.job is not None and store.job.robot_index == i:
+                return  # the "computing" line stays
+            if store.error is not None:
+                self.stats.content = "⚠ " + self.tr("workspace.failed", error=store.error)
+                return
             r = store.results.get(i)
-            error = store.error
-            running = store.job is not None and store.job.robot_index == i
-        if running:
-            return
-        if error is not None:
-            self.stats.content = "⚠ " + tr("workspace.failed", error=error)
-            return
-        if r is None or r.stats is None:
-            self.stats.content = tr("workspace.none")
-            return
-        st, u, L = r.stats, self.unit, self.L
+            self.stats.content = self.tr("workspace.none") if r is None or r.stats is None else self._stats_text(i, r)
+
+    def _stats_text(self, i: int, r: Result) -> str:
+        assert r.stats is not None
+        tr, st, u, L = self.tr, r.stats, self.unit, self.L
         head = f"**{self.names[i]}** — {len(r.cloud):,} {tr('workspace.stats.samples')}"
         if not r.complete:
             head += f" ({tr('workspace.cancelled', percent=f'{100 * r.fraction:.0f}')})"
         vol = f"{st.volume_m3:.4g} ± {st.volume_error_m3:.2g} m³"
         if u != "m":
             vol += f" ({st.volume_m3 / L**3:.4g} {u}³)"
+        voxels = tr(
+            "workspace.stats.voxels", h=self._fmt_len(st.resolution_m), unit=u, ppv=f"{st.points_per_voxel:.1f}"
+        )
         rows = [
             head,
             "",
@@ -780,12 +801,12 @@ class WorkspacePanel(Panel):
             f"| {tr('workspace.stats.bbox_max')} [{u}] | {self._fmt_len(st.bbox_max)} |",
             f"| {tr('workspace.stats.reach')} [{u}] | {self._fmt_len(st.reach_max)} |",
             f"| {tr('workspace.stats.volume')} | {vol} |",
-            f"| | {tr('workspace.stats.voxels', h=self._fmt_len(st.resolution_m), unit=u, ppv=f'{st.points_per_voxel:.1f}')} |",
+            f"| | {voxels} |",
             f"| {tr('workspace.stats.time')} | {r.seconds:.2f} s |",
         ]
         if st.points_per_voxel < 5:
             rows += ["", "⚠ " + tr("workspace.stats.sparse")]
-        self.stats.content = "\n".join(rows)
+        return "\n".join(rows)
 
     def _readout(self) -> None:
         """The reachability readout for the typed target (on the readout thread: nearest_distance scans the cloud, IK
@@ -815,12 +836,12 @@ class WorkspacePanel(Panel):
             )
             lines.append(tr("workspace.reach.nearest", d=self._fmt_len(nearest_distance(r.cloud.points, p_m)), unit=u))
         with store.lock:
-            if store.panel is not self:
+            if not self._alive():
                 return
             self.reach.content = "\n\n".join([*lines, tr("workspace.reach.ik_running")])
         robot = self.robots[i]
         mask = np.asarray(robot.task_mask, dtype=np.float64) * IK_POSITION_ROWS
-        rows = " ".join(ax for ax, m in zip("xyz", mask[:3]) if m) or "-"
+        rows = " ".join(ax for ax, m in zip("xyz", mask[:3], strict=True) if m) or "-"
         q0 = self.session.state.snapshot().q[i]
         T = np.array(fk(robot, q0))
         T[:3, 3] = p_m  # the orientation rows are masked off: only the position matters
@@ -831,7 +852,7 @@ class WorkspacePanel(Panel):
         else:
             lines.append("✗ " + tr("workspace.reach.ik_no", rows=rows, reason=getattr(res, "reason", "")))
         with store.lock:
-            if store.panel is self and store.settings.target == target and store.settings.robot == i:
+            if self._alive() and store.settings.target == target and store.settings.robot == i:
                 self.reach.content = "\n\n".join(lines)
 
 

@@ -1,0 +1,88 @@
+"""The password gate and presenter-only control, on a real server."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from app.ui import access
+from app.ui.server import PendantServer
+from app.ui.wsclient import WireClient
+
+from .conftest import ROBOTS, connect, wait_until
+
+
+@pytest.fixture(autouse=True)
+def fast_failures(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(access, "FAIL_DELAY", 0.05)
+
+
+def labels(client: WireClient) -> set[str]:
+    return {str(p.get("label")) for p in client.gui.values() if p.get("label")}
+
+
+def sign_in(client: WireClient, password: str) -> None:
+    client.set_gui(client.find_gui("Password"), password)
+    time.sleep(0.05)  # the text update and the click are separate messages, as in a browser
+    client.click(client.find_gui("Sign in"))
+
+
+def test_password_gate_shows_only_sign_in_until_correct() -> None:
+    s = PendantServer([ROBOTS], port=0, watch=False, password="s3cret", default="scara.yaml")
+    try:
+        c = WireClient(s.port)
+        assert c.wait_for(lambda: "Password" in labels(c))
+        time.sleep(0.2)
+        assert not s.sessions
+        assert not any(str(n).startswith("/pendant") for n in c.nodes)  # no robot drawn
+        assert not any(lab.startswith("J1") for lab in labels(c))
+        sign_in(c, "wrong")
+        assert c.wait_for(lambda: any("Wrong password" in str(p.get("_markdown", ""))
+                                      for p in c.gui.values()))
+        assert not s.sessions
+        sign_in(c, "s3cret")
+        assert wait_until(lambda: len(s.sessions) == 1)
+        assert c.wait_for(lambda: any(lab.startswith("J1") for lab in labels(c)))
+        # the server-wide GUI and scene stayed empty: nothing private went to every browser
+        assert not s.viser.gui._container_handle_from_uuid["root"]._children
+        c.close()
+    finally:
+        s.stop()
+
+
+def test_presenter_drives_watchers_only_watch() -> None:
+    s = PendantServer([ROBOTS], port=0, watch=False, shared=True, presenter_password="teach", default="scara.yaml")
+    try:
+        watcher, ws = connect(s)
+        assert ws.read_only
+        before = ws.state.snapshot().q[0].copy()
+        watcher.set_gui(watcher.find_gui("J1"), 77.0)  # a hostile watcher sends a slider value anyway
+        time.sleep(0.3)
+        np.testing.assert_array_equal(ws.state.snapshot().q[0], before)
+        presenter, ps = connect(s)
+        sign_in(presenter, "teach")
+        assert wait_until(lambda: ps.role == "presenter")
+        assert presenter.wait_for(lambda: any(lab.startswith("J1") for lab in labels(presenter)))
+        time.sleep(0.2)
+        presenter.set_gui(presenter.find_gui("J1"), 33.0)
+        assert wait_until(lambda: abs(ws.state.snapshot().q[0][0] - math.radians(33)) < 1e-12)
+        uuid = watcher.find_gui("J1")
+        assert watcher.wait_for(lambda: watcher.gui[uuid]["value"] == pytest.approx(33.0))
+        watcher.close()
+        presenter.close()
+    finally:
+        s.stop()
+
+
+def test_presenter_password_needs_shared() -> None:
+    with pytest.raises(ValueError, match="--shared"):
+        PendantServer([ROBOTS], port=0, watch=False, presenter_password="x")
+
+
+def test_check_is_exact() -> None:
+    a = access.Access("pw", "boss")
+    assert a.check("pw") == "watcher" and a.check("boss") == "presenter"
+    assert a.check("pw ") is None and a.check(None) is None and a.check("x" * 10_000) is None
