@@ -18,7 +18,8 @@ def test_ply_round_trip() -> None:
     p = rng.random((100, 3)).astype(np.float32)
     c = rng.integers(0, 256, (100, 3), dtype=np.uint8)
     pc = trimesh.load(io.BytesIO(ply_bytes(p, c)), file_type="ply")
-    np.testing.assert_allclose(pc.vertices, p, atol=1e-7)
+    assert isinstance(pc, trimesh.PointCloud)
+    np.testing.assert_allclose(np.asarray(pc.vertices), p.astype(np.float64), atol=1e-7)
     np.testing.assert_array_equal(pc.colors[:, :3], c)
 
 

@@ -15,7 +15,7 @@ VALUES = ("height", "manipulability", "limit_distance")
 MAX_SAMPLES = 50_000_000  # ~1.2 GB of float32 points and q: beyond that a typo, not a request
 
 
-def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser], name: str) -> None:
     p = sub.add_parser(
         name,
         help="sample a robot's workspace: statistics as JSON, the cloud as PLY or CSV",

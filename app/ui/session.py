@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import threading
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 import viser
@@ -26,6 +26,8 @@ from .state import RobotState, Snapshot
 
 if TYPE_CHECKING:
     from .server import PendantServer
+
+P = TypeVar("P", bound=Panel)
 
 
 class Session:
@@ -110,6 +112,13 @@ class Session:
             if self.view is not None:
                 self.view.set_toggles(toggles)
                 self.view.update(self.snapshot.q)
+
+    def panel(self, cls: type[P]) -> P:
+        """This tab's instance of a panel class (tests and scripts reach widgets through it)."""
+        for p in self.panels:
+            if isinstance(p, cls):
+                return p
+        raise LookupError(f"no {cls.__name__} in this tab")
 
     @property
     def read_only(self) -> bool:

@@ -64,10 +64,22 @@ class RobotState:
     def load(self, entry: Entry, keep_q: bool = False, origin: object = None) -> None:
         """Show `entry`'s scene. keep_q keeps each robot's q where the reloaded robot has the same joint count and q
         is still inside its limits (a student's edit of a DH table should not throw the pose away)."""
+        self.load_scene(entry.scene, key=entry.key, error=entry.error, keep_q=keep_q, origin=origin)
+
+    def load_scene(
+        self,
+        scene: Scene | None,
+        key: str | None,
+        *,
+        error: Exception | None = None,
+        keep_q: bool = False,
+        origin: object = None,
+    ) -> None:
+        """Show `scene` directly, one that need not be a library entry (the robot builder's robot being built); key
+        names it in snapshots (it need not be a library key); error is shown beside it; keep_q as in `load`."""
         with self._lock:
             old = self._q
-            scene = entry.scene
-            self._key, self._scene, self._error = entry.key, scene, entry.error
+            self._key, self._scene, self._error = key, scene, error
             if scene is not None:
                 qs = []
                 for i, r in enumerate(scene.robots):

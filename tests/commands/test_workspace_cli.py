@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -16,7 +17,7 @@ from app.robotfile import load_robot
 ROBOTS = Path(__file__).resolve().parents[2] / "robots"
 
 
-def run_json(capsys: pytest.CaptureFixture[str], *argv: str) -> dict:  # type: ignore[type-arg]
+def run_json(capsys: pytest.CaptureFixture[str], *argv: str) -> dict[str, Any]:
     assert main(["workspace", *argv]) == 0
     return json.loads(capsys.readouterr().out)
 
@@ -50,6 +51,7 @@ def test_ply_loads_back(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     out = run_json(capsys, str(ROBOTS / "puma560.yaml"), "--samples", "3000", "--out", str(path))
     assert out["out"] == str(path)
     pc = trimesh.load(path)
+    assert isinstance(pc, trimesh.PointCloud)
     robot = load_robot(ROBOTS / "puma560.yaml")
     assert isinstance(pc, trimesh.PointCloud) and pc.vertices.shape == (3000, 3)
     np.testing.assert_allclose(pc.vertices, workspace(robot, 3000).points, atol=1e-6)  # metres

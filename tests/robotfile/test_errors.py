@@ -708,7 +708,11 @@ def test_every_code_is_tested_or_scene_only() -> None:
         from app.robotfile.matlab import MATLAB_TEMPLATES
     except ImportError:
         MATLAB_TEMPLATES = {}
-    ours = set(TEMPLATES) - set(URDF_TEMPLATES) - set(MATLAB_TEMPLATES)
+    try:  # and the teach-program reader (tested in test_program.py)
+        from app.robotfile.program import PROGRAM_TEMPLATES
+    except ImportError:
+        PROGRAM_TEMPLATES = {}
+    ours = set(TEMPLATES) - set(URDF_TEMPLATES) - set(MATLAB_TEMPLATES) - set(PROGRAM_TEMPLATES)
     assert ours <= tested_here | elsewhere, ours - tested_here - elsewhere
 
 

@@ -91,6 +91,20 @@ def test_load_program_resolves_its_robot() -> None:
         (lambda s: s.replace("MoveJ:", "MoveX:"), 12, "unknown key 'MoveX'"),
         (lambda s: s.replace("q: [30, 0, 60, 0]", "q: [30, 0, 60]"), 9, "4"),
         (lambda s: s.replace("moves:\n", "moves:\n  - MoveJ: {to: seed_start, duration: 1\n"), 13, "YAML syntax"),
+        (lambda s: s.replace("program: seed move", 'program: " "'), 4, "1 to 64 characters"),
+        (
+            lambda s: s.replace("  - MoveJ: {to: seed_end, profile: linear, duration: 2}", "  - MoveJ"),
+            12,
+            "one key, MoveJ",
+        ),
+        (
+            lambda s: s.replace(
+                "  - MoveJ: {to: seed_end, profile: linear, duration: 2}",
+                "  - {MoveJ: {to: seed_end, duration: 1}, MoveL: {to: seed_start, speed: 50}}",
+            ),
+            12,
+            "one key, MoveJ",
+        ),
     ],
 )
 def test_errors_name_file_and_line(tmp_path: Path, scara, edit, line, words) -> None:
@@ -103,6 +117,12 @@ def test_errors_name_file_and_line(tmp_path: Path, scara, edit, line, words) -> 
     assert msg.startswith(f"{path}:"), msg
     assert info.value.line == line, msg
     assert words in msg
+
+
+def test_too_many_moves(scara) -> None:
+    text = SEED.read_text() + "".join("  - MoveJ: {to: seed_start, duration: 1}\n" for _ in range(1000))
+    with pytest.raises(RobotFileError, match="at most 1000 moves are allowed, got 1001"):
+        program_from_yaml(text, scara, "many.program.yaml")
 
 
 def test_wrong_robot_is_refused(scara) -> None:

@@ -12,7 +12,7 @@ from app import fk, load_robot, load_scene
 from app.kinematics.transforms import rotz
 
 ROBOTS = Path(__file__).parents[2] / "robots"
-ALL_FILES = sorted(ROBOTS.glob("*.yaml"))
+ALL_FILES = sorted(p for p in ROBOTS.glob("*.yaml") if not p.name.endswith(".program.yaml"))  # not robots
 ROBOT_FILES = [p for p in ALL_FILES if "robots:" not in p.read_text()]
 DEG = math.pi / 180
 

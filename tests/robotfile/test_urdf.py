@@ -610,7 +610,9 @@ def test_not_xml_and_xacro(tmp_path: Path) -> None:
 
 # --- every robot file in robots/ ----------------------------------------------------------------------------------
 def _robot_files() -> list[Path]:
-    return sorted(ROBOTS_DIR.glob("*.yaml")) if ROBOTS_DIR.is_dir() else []
+    if not ROBOTS_DIR.is_dir():
+        return []
+    return sorted(p for p in ROBOTS_DIR.glob("*.yaml") if not p.name.endswith(".program.yaml"))  # not robots
 
 
 def _robots_in(path: Path) -> list[Robot]:

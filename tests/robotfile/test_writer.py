@@ -16,7 +16,9 @@ from app.robotfile import atomic_write_text, robot_from_yaml, robot_to_yaml
 from app.robotfile.writer import format_number, format_text
 
 ROBOTS = Path(__file__).parents[2] / "robots"
-ROBOT_FILES = [p for p in sorted(ROBOTS.glob("*.yaml")) if "robots:" not in p.read_text()]
+ROBOT_FILES = [
+    p for p in sorted(ROBOTS.glob("*.yaml")) if "robots:" not in p.read_text() and not p.name.endswith(".program.yaml")
+]
 DEG = math.pi / 180
 
 

@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 
 from app.kinematics import fk, fk_frames
+from app.ui.panels.picker import PickerPanel
+from app.ui.panels.teach import TeachPanel
 from app.ui.server import PendantServer
 
 from .conftest import ROBOTS, connect, wait_until
@@ -23,7 +25,7 @@ def tool_position(session) -> np.ndarray:  # type: ignore[no-untyped-def]
 def test_slider_moves_drawn_tool_to_fk(server: PendantServer) -> None:
     client, session = connect(server)
     robot = session.snapshot.scene.robots[0].robot
-    teach = next(p for p in session.panels if type(p).__name__ == "TeachPanel")
+    teach = session.panel(TeachPanel)
     slider = teach.groups[0].sliders[0]
     slider.value = 40.0  # degrees, as a browser would
     q = session.state.snapshot().q[0]
@@ -72,7 +74,7 @@ def test_out_of_range_and_nan_are_refused(server: PendantServer) -> None:
 def test_unknown_dropdown_option_refused(server: PendantServer) -> None:
     client, session = connect(server)
     key = session.snapshot.key
-    picker = session.panels[0]
+    picker = session.panel(PickerPanel)
     label = picker.dropdown.value
     uuid = client.find_gui("Robot file")
     client.set_gui(uuid, "../../etc/passwd")
@@ -87,7 +89,7 @@ def test_unknown_dropdown_option_refused(server: PendantServer) -> None:
 def test_home_zero_random(server: PendantServer) -> None:
     client, session = connect(server)
     robot = session.snapshot.scene.robots[0].robot
-    teach = next(p for p in session.panels if type(p).__name__ == "TeachPanel")
+    teach = session.panel(TeachPanel)
     rng_q = []
     for label, check in [("Random", None), ("Zero", np.zeros(robot.n)), ("Home", np.array(robot.home))]:
         uuid = client.find_gui("Pose")
@@ -144,7 +146,7 @@ def test_broken_file_is_listed_with_its_error(tmp_path: Path) -> None:
         uuid = client.find_gui("Robot file")
         client.set_gui(uuid, "broken.yaml (does not load)")
         assert wait_until(lambda: session.state.snapshot().key == "broken.yaml")
-        picker = session.panels[0]
+        picker = session.panel(PickerPanel)
         assert wait_until(lambda: picker.error.visible and "bogus" in picker.error.content)
         client.close()
     finally:

@@ -73,12 +73,15 @@ def gate(monkeypatch: pytest.MonkeyPatch) -> Iterator[threading.Event]:
     release = threading.Event()
     real = ws.workspace
 
-    def held(*args: Any, progress: Any = None, **kwargs: Any) -> Any:
+    def held(*args: Any, **kwargs: Any) -> Any:
+        progress = kwargs["progress"]
+
         def report(f: float) -> None:
             progress(f)
             release.wait(10)
 
-        return real(*args, progress=report, **kwargs)
+        kwargs["progress"] = report
+        return real(*args, **kwargs)
 
     monkeypatch.setattr(ws, "workspace", held)
     yield release
@@ -251,7 +254,8 @@ def test_downloads(server: PendantServer) -> None:
     lines = client.downloads["SCARA_workspace.csv"].decode().splitlines()
     assert lines[0] == "x_m,y_m,z_m,height_m" and len(lines) == 1001
     pc = trimesh.load(io.BytesIO(client.downloads["SCARA_workspace.ply"]), file_type="ply")
-    np.testing.assert_allclose(pc.vertices, result.cloud.points, atol=1e-6)
+    assert isinstance(pc, trimesh.PointCloud)
+    np.testing.assert_allclose(np.asarray(pc.vertices), result.cloud.points.astype(np.float64), atol=1e-6)
     client.close()
 
 

@@ -143,8 +143,6 @@ class JogPanel(Panel):
                 "/pendant/jog/gizmo", scale=0.35 * max(size, 0.2), depth_test=False
             )
             self.gizmo.on_update(self._on_gizmo)
-            self.gizmo.on_drag_start(lambda e: setattr(self, "dragging", True))
-            self.gizmo.on_drag_end(self._on_release)
             self._place_gizmo()
         elif self.drag.value is not True and self.gizmo is not None:
             self.gizmo.remove()
@@ -157,8 +155,15 @@ class JogPanel(Panel):
         self.gizmo.position = T[:3, 3]
         self.gizmo.wxyz = matrix_to_quat(T)
 
-    def _on_gizmo(self, event: viser.SceneNodePointerEvent | object) -> None:
+    def _on_gizmo(self, event: viser.TransformControlsEvent) -> None:
+        """Drag start / update / end of the tool gizmo (viser reports all three through on_update)."""
         if self.gizmo is None:
+            return
+        if event.phase == "start":
+            self.dragging = True
+            return
+        if event.phase == "end":
+            self._on_release()
             return
         pos = np.asarray(self.gizmo.position, dtype=np.float64)
         quat = np.asarray(self.gizmo.wxyz, dtype=np.float64)
@@ -174,7 +179,7 @@ class JogPanel(Panel):
         finally:
             self._busy.release()
 
-    def _on_release(self, event: object) -> None:
+    def _on_release(self) -> None:
         """Snap the gizmo back onto the tool (it may have been dragged out of reach)."""
         self.dragging = False
         self._place_gizmo()
