@@ -50,6 +50,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numba
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -85,7 +86,7 @@ except Exception as e:
     PIN_ERROR = f"{type(e).__name__}: {e}"
 
 
-# --- timing ------------------------------------------------------------------------------------------------------------
+# --- timing -----------------------------------------------------------------------------------------------------------
 def per_call(f: Callable[[], object], number: int, repeat: int) -> float:
     """Median over `repeat` runs of the time of one call [s], each run timing `number` calls (after one warm-up)."""
     f()
@@ -172,7 +173,7 @@ class PinModel:
         return out
 
 
-# --- helpers -----------------------------------------------------------------------------------------------------------
+# --- helpers ----------------------------------------------------------------------------------------------------------
 def sample_q(robot: Robot, N: int, rng: np.random.Generator) -> np.ndarray:
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     lo = np.where(np.isfinite(lo), lo, -np.pi)
@@ -232,20 +233,26 @@ class Table:
         return f"{v:.3f}"
 
     def render(self) -> str:
-        head = f"  {'measure':<30} {'unit':<10}" + "".join(f"{c:>13}" for c in self.COLUMNS)
-        head += "".join(f"{'÷' + c.split()[-1]:>10}" for c in self.COLUMNS[1:])
+        head = f"  {'measure':<30} {'unit':<10}" + "".join(f"{c:>14}" for c in self.COLUMNS)
+        head += "".join(f"{'÷' + c.split()[-1]:>11}" for c in self.COLUMNS[1:])
         lines = [head, "  " + "-" * (len(head) - 2)]
         for measure, unit, kind, vals in self.rows:
             cells = [self.fmt(vals.get(k)) for k in ("pendant", "dhrobot", "ets", "pin")]
-            line = f"  {measure:<30} {unit:<10}" + "".join(f"{c:>13}" for c in cells)
+            line = f"  {measure:<30} {unit:<10}" + "".join(f"{c:>14}" for c in cells)
             p = vals.get("pendant")
             for k in ("dhrobot", "ets", "pin"):
                 v = vals.get(k)
-                if kind in ("time", "rate") and isinstance(p, (int, float)) and isinstance(v, (int, float)) and p > 0 and v > 0:
+                if (
+                    kind in ("time", "rate")
+                    and isinstance(p, (int, float))
+                    and isinstance(v, (int, float))
+                    and p > 0
+                    and v > 0
+                ):
                     r = v / p if kind == "time" else p / v
-                    line += f"{r:>9.2f}×" if r < 100 else f"{r:>9.0f}×"
+                    line += f"{r:>10.2f}×" if r < 100 else f"{r:>10.0f}×"
                 else:
-                    line += f"{'':>10}"
+                    line += f"{'':>11}"
             lines.append(line)
         return "\n".join(lines)
 
@@ -257,10 +264,12 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
     conv = robot.dh.convention if robot.dh is not None else "URDF"
     out = [f"\n{robot.name} ({name}.yaml: {n} joints, {conv} DH, IK mask {robot.task_mask.astype(int).tolist()})"]
     rng = np.random.default_rng(args.seed)
-    mask = np.asarray(robot.task_mask, dtype=float)
+    mask = np.array(robot.task_mask, dtype=float)  # a writable copy: rtb's C++ binding refuses a read-only mask
     R = args.repeat
 
-    dh = ets = pm = None
+    dh: Any = None  # rtb DHRobot
+    ets: Any = None  # its ETS (C++)
+    pm: PinModel | None = None
     if rtb is not None:
         if robot.dh is None:
             out.append("  rtb: skipped (robot has no DH table)")
@@ -285,7 +294,8 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
         checks.append(f"{what} {status} (max |ΔT| {err[k]:.1e} m)")
         if status != "OK":
             disagreements.append(
-                f"{robot.name}: {what} differs from Pendant fk by {err[k]:.3e} at q = {np.array2string(Qc[k], precision=6)}"
+                f"{robot.name}: {what} differs from Pendant fk by {err[k]:.3e} "
+                f"at q = {np.array2string(Qc[k], precision=6)}"
             )
 
     if dh is not None:
@@ -302,7 +312,9 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
         single["dhrobot"] = 1e6 * timed(lambda: dh.fkine(q1), R)
         single["ets"] = 1e6 * timed(lambda: ets.eval(q1), R)
     if pm is not None:
-        single["pin"] = 1e6 * timed(lambda: pm.fk(q1), R)
+        # the two calls alone, pre-bound (reading the pose out as a numpy 4x4 adds ~1 µs more)
+        fkin, upd, model, data = pin.forwardKinematics, pin.updateFramePlacements, pm.model, pm.data
+        single["pin"] = 1e6 * timed(lambda: (fkin(model, data, q1), upd(model, data)), R)
     t.add("FK, 1 config", "µs", "time", **single)
 
     N = args.n_fk
@@ -317,7 +329,9 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
         batch["pin"] = len(Qp) / timed(lambda: pm.batch_poses(Qp), R, 0.0)
     t.add(f"FK batch (N={N})", "configs/s", "rate", **batch)
     Q32 = Q.astype(np.float32)
-    t.add("FK batch, positions float32", "configs/s", "rate", pendant=N / timed(lambda: fk_positions(robot, Q32), R, 0.0))
+    t.add(
+        "FK batch, positions float32", "configs/s", "rate", pendant=N / timed(lambda: fk_positions(robot, Q32), R, 0.0)
+    )
 
     # --- IK ---
     K = args.n_ik
@@ -347,6 +361,18 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
             ik_batch(robot, T_targets, q0=starts, tol=TOL)
             tb.append(time.perf_counter() - t0)
         row_b: dict[str, Any] = {"pendant": K / statistics.median(tb)}
+        threads = numba.get_num_threads()
+        numba.set_num_threads(1)  # what one core gives (the other may be busy on a shared machine)
+        try:
+            tb1 = []
+            for _ in range(R):
+                t0 = time.perf_counter()
+                ik_batch(robot, T_targets, q0=starts, tol=TOL)
+                tb1.append(time.perf_counter() - t0)
+        finally:
+            numba.set_num_threads(threads)
+        row_b1: dict[str, Any] = {"pendant": K / statistics.median(tb1)}
+        row_mean: dict[str, Any] = {"pendant": 1e3 * float(np.mean(times_p))}
         if ets is not None:
             qs_r = np.empty((K, n))
             claimed = np.empty(K, dtype=bool)
@@ -364,9 +390,13 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
             )
             row_t["ets"] = 1e3 * float(np.median(times_r))
             row_b["ets"] = K / float(times_r.sum())
+            row_b1["ets"] = row_b["ets"]
+            row_mean["ets"] = 1e3 * float(np.mean(times_r))
         t.add(f"IK {label}: verified success", f"of {K}", "info", **row_ok)
         t.add(f"IK {label}: median per solve", "ms", "time", **row_t)
-        t.add(f"IK {label}: batch", "solves/s", "rate", **row_b)
+        t.add(f"IK {label}: mean per solve", "ms", "time", **row_mean)
+        t.add(f"IK {label}: batch ({threads} threads)", "solves/s", "rate", **row_b)
+        t.add(f"IK {label}: batch (1 thread)", "solves/s", "rate", **row_b1)
 
     # rtb's DHRobot.ik_LM (the robot-level method users call): are its claimed successes real?
     if dh is not None:
@@ -378,7 +408,9 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
         if bad.any():
             k = int(np.argmax(bad))
             err = np.abs(fk(robot, sols[k].q) - T_targets[k]).max()
-            checks.append(f"rtb DHRobot.ik_LM WRONG ({int(bad.sum())}/{k_dh} claimed successes miss by up to {err:.2e})")
+            checks.append(
+                f"rtb DHRobot.ik_LM WRONG ({int(bad.sum())}/{k_dh} claimed successes miss by up to {err:.2e})"
+            )
             disagreements.append(
                 f"{robot.name}: rtb DHRobot.ik_LM claims success on {int(bad.sum())} of {k_dh} warm-started targets "
                 f"whose answers Pendant's fk puts {err:.3e} (max |ΔT|) away from the target; ETS.ik_LM on the same "
@@ -421,10 +453,10 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
         tr = rtb.jtraj(qa, qb, M)
         ej = max(np.abs(qp - tr.q).max(), np.abs(qdp - tr.qd).max(), np.abs(qddp - tr.qdd).max())
         ec = float(np.abs(app.ctraj(Ta, Tb, M) - np.asarray(rtb.ctraj(SA, SB, M).A)).max())
-        for what, e in (("rtb.jtraj (q, qd, qdd)", ej), ("rtb.ctraj (poses)", ec)):
-            checks.append(f"{what} {'OK' if e <= TOL else 'DISAGREE'} (max {e:.1e})")
-            if e > TOL:
-                disagreements.append(f"{robot.name}: {what} differs from Pendant's by {e:.3e}")
+        for what, worst in (("rtb.jtraj (q, qd, qdd)", ej), ("rtb.ctraj (poses)", ec)):
+            checks.append(f"{what} {'OK' if worst <= TOL else 'DISAGREE'} (max {worst:.1e})")
+            if worst > TOL:
+                disagreements.append(f"{robot.name}: {what} differs from Pendant's by {worst:.3e}")
     t.add(f"jtraj ({M} steps)", "µs", "time", **jt)
     t.add(f"ctraj ({M} poses)", "µs", "time", **ct)
 
@@ -458,7 +490,8 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
         okl = verified(robot, qs_line, Tline)
         jumps = np.abs(np.diff(np.vstack([qa, qs_line]), axis=0)).max(axis=1) > math.radians(20)
         row_path["ets"] = 1e3 * statistics.median(rt)
-        row_path_ok["ets"] = f"{int(okl.sum())}/50" + (f", {int(jumps.sum())} jumps" if jumps.any() else "")
+        n_jumps = int(jumps.sum())  # joint steps > 20° between samples: the solver switched branch
+        row_path_ok["ets"] = f"{int(okl.sum())}/50" + (f", {n_jumps} jump{'s' * (n_jumps > 1)}" if n_jumps else "")
     t.add("path: ctraj + IK, 50 poses", "ms", "time", **row_path)
     t.add("path: verified samples", "", "info", **row_path_ok)
 
@@ -476,15 +509,13 @@ def machine() -> str:
                 break
     except OSError:
         pass
-    import numba
-
     vers = [f"python {platform.python_version()}", f"numpy {np.__version__}", f"numba {numba.__version__}"]
     vers.append(f"roboticstoolbox-python {rtb.__version__}" if rtb is not None else "rtb missing")
     vers.append(f"pinocchio {pin.__version__}" if pin is not None else "pinocchio missing")
-    load = "load average %.2f %.2f %.2f" % os.getloadavg()
+    load = "load average {:.2f} {:.2f} {:.2f}".format(*os.getloadavg())
     return (
         f"{datetime.datetime.now().isoformat(timespec='minutes')}  {platform.node()}  nproc {os.cpu_count()}  {cpu}\n"
-        f"{', '.join(vers)}, numba threads {numba.config.NUMBA_NUM_THREADS}\n{load} (at start)"
+        f"{', '.join(vers)}, numba threads {numba.get_num_threads()}\n{load} (at start)"
     )
 
 
@@ -495,7 +526,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--n-ik", type=int, default=200, help="IK targets per robot")
     p.add_argument("--n-ws", type=int, default=200_000, help="workspace samples")
     p.add_argument("--n-check", type=int, default=1000, help="random q for the FK agreement check")
-    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--repeat", type=int, default=7)
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
 
@@ -509,7 +540,7 @@ def main(argv: list[str] | None = None) -> int:
     disagreements: list[str] = []
     for name in args.robots:
         print(bench_robot(name, args, disagreements), flush=True)
-    print("\nload average %.2f %.2f %.2f (at end)" % os.getloadavg())
+    print("\nload average {:.2f} {:.2f} {:.2f} (at end)".format(*os.getloadavg()))
     if disagreements:
         print("\nDISAGREEMENTS:")
         for d in disagreements:

@@ -49,6 +49,7 @@ MAX_NAME = 64  # characters in a program or waypoint name
 MAX_WAYPOINTS = 1000
 MAX_MOVES = 1000
 MAX_DURATION = 3600.0  # s: one move of an hour is certainly a typo
+DEFAULT_SPEED_PCT = 50.0
 
 MoveKind = Literal["MoveJ", "MoveL"]
 ProfileName = Literal["quintic", "trapezoidal", "linear"]
@@ -80,14 +81,15 @@ class Waypoint:
 
 @dataclass(frozen=True)
 class Move:
-    """One move to the waypoint `to`. duration [s] or speed_pct (0, 100] (exactly one is set); dwell [s] after it;
+    """One move to the waypoint `to`. duration [s] or speed_pct (0, 100] (exactly one; 50 % when neither is given);
+    dwell [s] after it;
     profile: MoveJ's joint profile (ignored by MoveL); line: where it was read, for error messages."""
 
     kind: MoveKind
     to: str
     profile: ProfileName = "quintic"
     duration: float | None = None
-    speed_pct: float | None = 50.0
+    speed_pct: float | None = None  # neither given: 50 %
     dwell: float = 0.0
     line: int | None = field(default=None, compare=False)
 
@@ -96,6 +98,8 @@ class Move:
             raise ValueError(f"move kind must be one of {', '.join(MOVE_KINDS)}, got {self.kind!r}")
         if self.profile not in PROFILES:
             raise ValueError(f"profile must be one of {', '.join(PROFILES)}, got {self.profile!r}")
+        if self.duration is None and self.speed_pct is None:
+            object.__setattr__(self, "speed_pct", DEFAULT_SPEED_PCT)
         if (self.duration is None) == (self.speed_pct is None):
             raise ValueError("a move needs exactly one of duration or speed_pct")
         if self.duration is not None and not 0 < self.duration <= MAX_DURATION:

@@ -81,9 +81,10 @@ class Session:
                         mesh_root = str(self.server.library.root_of(entry.path)) if entry is not None else None
                         self.view = SceneView(self.client.scene, snap.scene, self.tr, self.toggles, mesh_root=mesh_root)
                         self._aim_camera(snap)
-                self.panels = [cls(self) for cls in PANELS]
-                for p in self.panels:
+                panels = [cls(self) for cls in PANELS]
+                for p in panels:
                     p.build(snap)
+                self.panels = panels
                 self._built_scene_version = snap.scene_version
                 self._draw(snap)
             self.client.flush()
@@ -137,6 +138,13 @@ class Session:
             self.render()  # put the sliders back
             return
         self.state.set_q(robot, q, origin=self)
+
+    def set_joint(self, robot: int, joint: int, value: float, relative: bool = False) -> None:
+        """Set (or step) one coordinate [rad | m] on behalf of this tab."""
+        if self.read_only:
+            self.render()
+            return
+        self.state.set_joint(robot, joint, value, relative=relative, origin=self)
 
     def set_all(self, qs: list[np.ndarray]) -> None:
         if self.read_only:

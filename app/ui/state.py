@@ -112,6 +112,24 @@ class RobotState:
             self._version += 1
         self._notify(origin)
 
+    def set_joint(self, robot: int, joint: int, value: float, relative: bool = False, origin: object = None) -> None:
+        """Set (or, relative=True, add to) one coordinate [rad | m] atomically, so two sliders moved at once in
+        parallel callbacks never undo each other; clipped into the joint's limits."""
+        with self._lock:
+            if self._scene is None or not 0 <= robot < len(self._q):
+                return
+            model = self._scene.robots[robot].robot
+            if not 0 <= joint < model.n or not np.isfinite(value):
+                raise ValueError(f"{model.name}: joint {joint} value must be finite")
+            q = self._q[robot].copy()
+            q[joint] = (q[joint] + value) if relative else value
+            q[joint] = np.clip(q[joint], model.qlim[joint, 0], model.qlim[joint, 1])
+            if q[joint] == self._q[robot][joint]:
+                return
+            self._q[robot] = q
+            self._version += 1
+        self._notify(origin)
+
     def set_all(self, qs: list[np.ndarray], origin: object = None) -> None:
         """Set every robot's q at once (one notification; used by playback and scripts)."""
         with self._lock:

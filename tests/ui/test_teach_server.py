@@ -25,11 +25,10 @@ def tool_position(session) -> np.ndarray:  # type: ignore[no-untyped-def]
 def test_slider_moves_drawn_tool_to_fk(server: PendantServer) -> None:
     client, session = connect(server)
     robot = session.snapshot.scene.robots[0].robot
-    teach = session.panel(TeachPanel)
-    slider = teach.groups[0].sliders[0]
-    slider.value = 40.0  # degrees, as a browser would
-    q = session.state.snapshot().q[0]
-    assert q[0] == pytest.approx(math.radians(40.0))
+    slider = session.panel(TeachPanel).groups[0].sliders[0]
+    client.set_gui(client.find_gui("J1"), 40.0)  # degrees, as a browser sends it
+    assert wait_until(lambda: slider.value == 40.0 and session.snapshot.q[0][0] == pytest.approx(math.radians(40.0)))
+    q = session.snapshot.q[0]
     np.testing.assert_allclose(tool_position(session), fk(robot, q)[:3, 3], atol=1e-6)
     # and the browser received the same position for the tool frame node
     name = f"/pendant/r0/f{len(robot.joints) + 1}"
@@ -101,7 +100,7 @@ def test_home_zero_random(server: PendantServer) -> None:
             assert wait_until(lambda: not np.allclose(session.state.snapshot().q[0], robot.home))
             rng_q.append(session.state.snapshot().q[0])
             assert robot.within_limits(rng_q[-1])
-    assert teach.groups[0].sliders[0].value == pytest.approx(math.degrees(robot.home[0]))
+    assert wait_until(lambda: teach.groups[0].sliders[0].value == pytest.approx(math.degrees(robot.home[0])))
     client.close()
 
 
@@ -146,8 +145,11 @@ def test_broken_file_is_listed_with_its_error(tmp_path: Path) -> None:
         uuid = client.find_gui("Robot file")
         client.set_gui(uuid, "broken.yaml (does not load)")
         assert wait_until(lambda: session.state.snapshot().key == "broken.yaml")
-        picker = session.panel(PickerPanel)
-        assert wait_until(lambda: picker.error.visible and "bogus" in picker.error.content)
+        def shows_error() -> bool:
+            picker = session.panel(PickerPanel)
+            return picker.error.visible and "bogus" in picker.error.content
+
+        assert wait_until(shows_error)
         client.close()
     finally:
         s.stop()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from .access import AccessPanel
 from .base import Panel
+from .builder import BuilderPanel
 from .jog import JogPanel
 from .picker import PickerPanel
 from .playback import PlaybackPanel
@@ -15,7 +16,8 @@ from .workspace import WorkspacePanel
 
 # Order of the folders in the control panel.
 PANELS: tuple[type[Panel], ...] = (
-    AccessPanel, PickerPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel, WorkspacePanel
+    AccessPanel, PickerPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel, WorkspacePanel,
+    BuilderPanel,
 )
 
 __all__ = ["PANELS", "Panel"]

@@ -11,6 +11,7 @@ from app.robotfile.errors import RobotFileError
 from ..i18n import LANGUAGE_NAMES, translate_error
 from ..state import Snapshot
 from .base import Panel, option_key
+from .builder import BUILDER_KEY
 
 
 def error_text(tr, error: Exception) -> str:  # type: ignore[no-untyped-def]
@@ -29,6 +30,8 @@ class PickerPanel(Panel):
             entry = lib.get(key)
             label = key if entry is None or entry.scene is not None else tr("picker.broken", name=key)
             self.options[label] = key
+        if snap.key == BUILDER_KEY:  # the robot builder's robot is no file: say so, rather than name another file
+            self.options = {tr("picker.unsaved"): snap.key, **self.options}
         labels = list(self.options) or [tr("picker.none")]
         current = next((lab for lab, k in self.options.items() if k == snap.key), labels[0])
         self.folder = gui.add_folder(tr("picker.title"))
@@ -44,6 +47,8 @@ class PickerPanel(Panel):
             self.language.on_update(self._on_language)
 
     def _on_pick(self, event: viser.GuiEvent) -> None:
+        if event.client is None:  # our own refresh
+            return
         key = option_key(self.dropdown.value, self.options)
         if key is None:  # not an option we offered: put the dropdown back
             self.refresh(self.session.snapshot)

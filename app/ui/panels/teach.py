@@ -88,7 +88,7 @@ class TeachPanel(Panel):
                 initial_value=float(np.clip(qf[j], lo, hi)), hint=tr("teach.slider_hint", lo=f"{lo:g}", hi=f"{hi:g}"),
                 disabled=self.session.read_only,
             )
-            s.on_update(lambda ev, i=i, j=j: self._on_slider(i, j))
+            s.on_update(lambda ev, i=i, j=j: self._on_slider(i, j, ev))
             b = gui.add_button_group(" ", ["−", "+"], visible=not self.session.read_only)
             b.on_click(lambda ev, i=i, j=j: self._on_step(i, j, ev))
             sliders.append(s)
@@ -100,7 +100,10 @@ class TeachPanel(Panel):
     def _current(self, i: int) -> np.ndarray:
         return np.array(self.session.snapshot.q[i]) if i < len(self.session.snapshot.q) else np.zeros(0)
 
-    def _on_slider(self, i: int, j: int) -> None:
+    def _on_slider(self, i: int, j: int, event: viser.GuiEvent) -> None:
+        if event.client is None:
+            # our own refresh (or clamp) set the value: echoing it back could overwrite a newer state with it
+            return
         g = self.groups[i]
         s = g.sliders[j]
         v = finite_in(s.value, s.min, s.max)
@@ -109,13 +112,11 @@ class TeachPanel(Panel):
             s.value = float(g.robot.to_file_units(q)[j])
             return
         if v != s.value:
-            s.value = v  # clamped into the limits; this re-enters with the clamped value
-            return
+            s.value = v  # clamped into the limits (shown back to the browser)
         v_si = v * float(g.robot.q_scale[j])
-        if abs(v_si - q[j]) <= 1e-12:  # our own refresh echoing back
+        if abs(v_si - q[j]) <= 1e-12:
             return
-        q[j] = v_si
-        self.session.set_q(i, q)
+        self.session.set_joint(i, j, v_si)
 
     def _on_step(self, i: int, j: int, event: viser.GuiEvent) -> None:
         value = event.target.value
@@ -123,9 +124,7 @@ class TeachPanel(Panel):
             return
         step = float(self.step.value) if self.step.value in STEPS else 1.0
         g = self.groups[i]
-        q = self.session.state.snapshot().q[i].copy()
-        q[j] += (step if value == "+" else -step) * g.robot.q_scale[j]
-        self.session.set_q(i, np.clip(q, g.robot.qlim[:, 0], g.robot.qlim[:, 1]))
+        self.session.set_joint(i, j, (step if value == "+" else -step) * float(g.robot.q_scale[j]), relative=True)
 
     def _on_step_choice(self, event: viser.GuiEvent) -> None:
         if self.step.value not in STEPS:
