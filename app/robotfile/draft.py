@@ -78,11 +78,11 @@ def draft_from_robot(robot: Robot, units: Units | None = None) -> Draft:
         "joints": joints,
     }
     if robot.home is not None:
-        draft["home"] = [_num(float(v), s) for v, s in zip(robot.home, scales)]
+        draft["home"] = [_num(float(v), s) for v, s in zip(robot.home, scales, strict=True)]
     if robot.description:
         draft["description"] = robot.description
     if robot.poses:
-        draft["poses"] = {name: [_num(float(v), s) for v, s in zip(q, scales)] for name, q in robot.poses}
+        draft["poses"] = {name: [_num(float(v), s) for v, s in zip(q, scales, strict=True)] for name, q in robot.poses}
     if robot.ik_mask is not None:
         draft["ik_mask"] = [int(m) for m in robot.ik_mask]
     draft["v_max"] = _num(robot.v_max, L)
@@ -149,8 +149,16 @@ def add_joint(draft: Draft, after: int) -> Draft:
     """A new revolute joint (all zero, default limits) after joint `after` (-1: first); home and poses get 0."""
     new = copy.deepcopy(draft)
     i = max(-1, min(after, len(new["joints"]) - 1)) + 1
-    joint = {"name": _free_name(new), "type": "revolute", "theta": 0.0, "d": 0.0, "a": 0.0, "alpha": 0.0,
-             "offset": 0.0, "qlim": _default_qlim("revolute", _units(new))}
+    joint = {
+        "name": _free_name(new),
+        "type": "revolute",
+        "theta": 0.0,
+        "d": 0.0,
+        "a": 0.0,
+        "alpha": 0.0,
+        "offset": 0.0,
+        "qlim": _default_qlim("revolute", _units(new)),
+    }
     new["joints"].insert(i, joint)
     for q in _joint_lists(new):
         q.insert(i, 0.0)

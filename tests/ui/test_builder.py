@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import math
 import shutil
-from pathlib import Path
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -119,7 +119,8 @@ def test_wire_add_joint_and_select(server: PendantServer) -> None:
     settle(session)
     b = builder(session)
     assert b.doc.selected == 1 and b.joint.value == "J2"
-    assert session.panel(BuilderPanel).folder is not None
+    # the picker says the robot on screen is no file (rather than naming one)
+    assert session.panel(PickerPanel).dropdown.value == "(robot being built, not saved)"
     assert client.wait_for(lambda: uid(b.joint) in client.gui)
     wire_set(client, session, b.joint, "J4", lambda: builder(session).numbers["d"].value == pytest.approx(-92.0))
     assert builder(session).doc.selected == 3  # the seed's J3, now the fourth joint
@@ -140,7 +141,7 @@ def test_conversion_keeps_fk_for_every_dh_robot(server: PendantServer) -> None:
         if entry.scene is None or entry.scene.robots[0].robot.dh is None:
             continue  # URDF robots have no DH table to convert
         server.select(session, entry)
-        assert wait_until(lambda: session.snapshot.key == key)
+        assert wait_until(lambda key=key: session.snapshot.key == key)
         settle(session)
         original = entry.scene.robots[0].robot
         assert original.dh is not None
@@ -164,8 +165,13 @@ def test_invalid_edits_are_refused_and_leave_the_robot(server: PendantServer) ->
     assert client.wait_for(lambda: uid(b.joint) in client.gui)
     wire_set(client, session, b.joint, "J4", lambda: b.doc.selected == 3)  # the prismatic joint, qlim [0, 180] mm
     snap = session.state.snapshot()
-    wire_set(client, session, b.numbers["qlim_low"], 200.0,
-             lambda: "the lower limit 200 is above the upper limit 180" in b.notice.content)
+    wire_set(
+        client,
+        session,
+        b.numbers["qlim_low"],
+        200.0,
+        lambda: "the lower limit 200 is above the upper limit 180" in b.notice.content,
+    )
     assert b.notice.visible
     after = session.state.snapshot()
     assert after.scene is snap.scene and after.scene_version == snap.scene_version  # nothing new shown
@@ -174,8 +180,13 @@ def test_invalid_edits_are_refused_and_leave_the_robot(server: PendantServer) ->
 
     wire_set(client, session, b.joint, "J1", lambda: b.doc.selected == 0)
     # θ of a revolute joint: the file loader's message
-    wire_set(client, session, b.numbers["theta"], 5.0,
-             lambda: "theta is the joint variable of revolute joint 1" in b.notice.content)
+    wire_set(
+        client,
+        session,
+        b.numbers["theta"],
+        5.0,
+        lambda: "theta is the joint variable of revolute joint 1" in b.notice.content,
+    )
     assert session.state.snapshot().scene is snap.scene
     assert b.doc.draft["joints"][0]["theta"] == 0.0
 

@@ -22,6 +22,7 @@ def test_add_joint_in_the_page_changes_the_drawn_robot(tmp_path: Path) -> None:
             page.goto(server.url)
             page.get_by_text("J1 (R, °)").wait_for(timeout=60_000)
             session = next(iter(server.sessions.values()))
+            assert session.snapshot.scene is not None
             n_before = session.snapshot.scene.robots[0].robot.n
 
             def drawn() -> bool:

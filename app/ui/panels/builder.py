@@ -115,6 +115,11 @@ def builder_doc(session: Any, snap: Snapshot) -> BuilderDoc:
     return doc
 
 
+def _vec3(values: Any) -> tuple[float, float, float]:
+    x, y, z = (float(v) for v in values)
+    return (x, y, z)
+
+
 def _unit_text(unit: str) -> str:
     return "°" if unit == "deg" else unit
 
@@ -135,10 +140,12 @@ def dh_tables_markdown(robot: Robot, tr: Any) -> str:
     L, A = robot.units.length_scale, robot.units.angle_scale
     lu, au = _unit_text(robot.units.length), _unit_text(robot.units.angle)
     tag = {"standard": tr("builder.std"), "modified": tr("builder.mod")}
-    head = (f"| | θ [{au}] | d [{lu}] | a [{lu}] {tag[here]} | α [{au}] {tag[here]} | a [{lu}] {tag[other_conv]} "
-            f"| α [{au}] {tag[other_conv]} |")
+    head = (
+        f"| | θ [{au}] | d [{lu}] | a [{lu}] {tag[here]} | α [{au}] {tag[here]} | a [{lu}] {tag[other_conv]} "
+        f"| α [{au}] {tag[other_conv]} |"
+    )
     lines = [head, "|---|---:|---:|---:|---:|---:|---:|"]
-    for k, (r, o) in enumerate(zip(robot.dh.rows, other.dh.rows)):
+    for k, (r, o) in enumerate(zip(robot.dh.rows, other.dh.rows, strict=True)):
         qs = A if r.kind == "revolute" else L
         var = f"q{k + 1}"
         if r.offset:
@@ -146,13 +153,16 @@ def dh_tables_markdown(robot: Robot, tr: Any) -> str:
         theta = var if r.kind == "revolute" else _g(r.theta / A)
         d = var if r.kind == "prismatic" else _g(r.d / L)
         name = html.escape(r.name).replace("|", "\\|")
-        lines.append(f"| {name} | {theta} | {d} | {_g(r.a / L)} | {_g(r.alpha / A)} | {_g(o.a / L)} | {_g(o.alpha / A)} |")
+        lines.append(
+            f"| {name} | {theta} | {d} | {_g(r.a / L)} | {_g(r.alpha / A)} | {_g(o.a / L)} | {_g(o.alpha / A)} |"
+        )
     out = "\n".join(lines)
     for which, T_here, T_other in (("base", robot.base, other.base), ("tool", robot.tool, other.tool)):
         if not np.allclose(T_here, T_other, atol=1e-12):
             p = T_other[:3, 3] / L
-            out += "\n\n" + tr(f"builder.{which}_changes", convention=tag[other_conv],
-                               xyz=", ".join(_g(x) for x in p), unit=lu)
+            out += "\n\n" + tr(
+                f"builder.{which}_changes", convention=tag[other_conv], xyz=", ".join(_g(x) for x in p), unit=lu
+            )
     return out
 
 
@@ -174,21 +184,33 @@ class BuilderPanel(Panel):
                 self.name.on_update(lambda ev: self._on_top_text("name", self.name))
                 self.conv_options = {tr(f"builder.{c}"): c for c in CONVENTIONS}
                 self.convention = gui.add_dropdown(
-                    tr("builder.convention"), list(self.conv_options),
-                    initial_value=tr(f"builder.{d['convention']}"), hint=tr("builder.convention_hint"))
+                    tr("builder.convention"),
+                    list(self.conv_options),
+                    initial_value=tr(f"builder.{d['convention']}"),
+                    hint=tr("builder.convention_hint"),
+                )
                 self.convention.on_update(self._on_convention)
-                self.length_unit = gui.add_dropdown(tr("builder.length_unit"), list(LENGTH_UNITS),
-                                                    initial_value=units.length, hint=tr("builder.units_hint"))
-                self.angle_unit = gui.add_dropdown(tr("builder.angle_unit"), list(ANGLE_UNITS),
-                                                   initial_value=units.angle, hint=tr("builder.units_hint"))
+                self.length_unit = gui.add_dropdown(
+                    tr("builder.length_unit"),
+                    list(LENGTH_UNITS),
+                    initial_value=units.length,
+                    hint=tr("builder.units_hint"),
+                )
+                self.angle_unit = gui.add_dropdown(
+                    tr("builder.angle_unit"),
+                    list(ANGLE_UNITS),
+                    initial_value=units.angle,
+                    hint=tr("builder.units_hint"),
+                )
                 self.length_unit.on_update(self._on_units)
                 self.angle_unit.on_update(self._on_units)
 
                 with gui.add_folder(tr("builder.joints")):
                     n = len(d["joints"])
                     self.joint_options = {f"J{k + 1}": k for k in range(n)}
-                    self.joint = gui.add_dropdown(tr("builder.joint"), list(self.joint_options),
-                                                  initial_value=f"J{doc.selected + 1}")
+                    self.joint = gui.add_dropdown(
+                        tr("builder.joint"), list(self.joint_options), initial_value=f"J{doc.selected + 1}"
+                    )
                     self.joint.on_update(self._on_select)
                     self.add = gui.add_button(tr("builder.add"), hint=tr("builder.add_hint"))
                     self.add.on_click(lambda ev: self._structure("add"))
@@ -200,14 +222,22 @@ class BuilderPanel(Panel):
                     self.down.on_click(lambda ev: self._structure("down"))
                     self.kind_options = {tr(f"builder.{k}"): k for k in KINDS}
                     kind = d["joints"][doc.selected]["type"]
-                    self.kind = gui.add_dropdown(tr("builder.type"), list(self.kind_options),
-                                                 initial_value=tr(f"builder.{kind}"), hint=tr("builder.type_hint"))
+                    self.kind = gui.add_dropdown(
+                        tr("builder.type"),
+                        list(self.kind_options),
+                        initial_value=tr(f"builder.{kind}"),
+                        hint=tr("builder.type_hint"),
+                    )
                     self.kind.on_update(self._on_kind)
                     self.numbers: dict[str, viser.GuiNumberHandle[float]] = {}
                     for f in ("theta", "d", "a", "alpha", "offset", "qlim_low", "qlim_high", "home"):
-                        h = gui.add_number(self._label(f, kind, units), joint_value(d, doc.selected, f),
-                                           step=NUMBER_STEP, hint=tr(f"builder.{f}_hint"))
-                        h.on_update(lambda ev, f=f: self._on_number(f))
+                        h = gui.add_number(
+                            self._label(f, kind, units),
+                            joint_value(d, doc.selected, f),
+                            step=NUMBER_STEP,
+                            hint=tr(f"builder.{f}_hint"),
+                        )
+                        h.on_update(self._number_handler(f))
                         self.numbers[f] = h
                     self.joint_name = gui.add_text(tr("builder.joint_name"), joint_value(d, doc.selected, "name"))
                     self.joint_name.on_update(lambda ev: self._on_joint_name())
@@ -216,10 +246,13 @@ class BuilderPanel(Panel):
                     self.vectors: dict[tuple[str, str], viser.GuiVector3Handle] = {}
                     for which, part in TRANSFORM_FIELDS:
                         unit = _unit_text(units.length if part == "xyz" else units.angle)
-                        h3 = gui.add_vector3(f"{tr(f'builder.{which}')} {part} [{unit}]",
-                                             tuple(float(x) for x in d[which][part]), step=NUMBER_STEP,
-                                             hint=tr(f"builder.{part}_hint"))
-                        h3.on_update(lambda ev, which=which: self._on_transform(which))
+                        h3 = gui.add_vector3(
+                            f"{tr(f'builder.{which}')} {part} [{unit}]",
+                            _vec3(d[which][part]),
+                            step=NUMBER_STEP,
+                            hint=tr(f"builder.{part}_hint"),
+                        )
+                        h3.on_update(self._transform_handler(which))
                         self.vectors[(which, part)] = h3
 
                 self.notice = gui.add_markdown("", visible=False)
@@ -230,8 +263,9 @@ class BuilderPanel(Panel):
 
                 self.file = gui.add_text(tr("builder.file"), doc.file_name, hint=tr("builder.file_hint"))
                 self.file.on_update(self._on_file_name)
-                self.save = gui.add_button(tr("builder.save_overwrite") if doc.confirm else tr("builder.save"),
-                                           hint=tr("builder.save_hint"))
+                self.save = gui.add_button(
+                    tr("builder.save_overwrite") if doc.confirm else tr("builder.save"), hint=tr("builder.save_hint")
+                )
                 self.save.on_click(self._on_save)
                 self.download = gui.add_button(tr("builder.download"))
                 self.download.on_click(self._on_download)
@@ -269,7 +303,7 @@ class BuilderPanel(Panel):
         doc = self.doc
         with doc.lock:
             d = doc.draft
-            vectors = {k: tuple(float(x) for x in d[k[0]][k[1]]) for k in self.vectors}
+            vectors = {k: _vec3(d[k[0]][k[1]]) for k in self.vectors}
             name, conv = str(d.get("name", "")), d["convention"]
             units = d["units"]
         self.name.value = name
@@ -285,8 +319,13 @@ class BuilderPanel(Panel):
             self.notice.visible = False
             return
         if isinstance(notice, RobotFileError):
-            text = "**" + html.escape(self.tr("builder.refused")) + "**\n\n```\n" + _error_line(
-                notice, self.tr.lang).replace("```", "'''") + "\n```"
+            text = (
+                "**"
+                + html.escape(self.tr("builder.refused"))
+                + "**\n\n```\n"
+                + _error_line(notice, self.tr.lang).replace("```", "'''")
+                + "\n```"
+            )
         elif isinstance(notice, Exception):
             text = "**" + html.escape(self.tr("builder.refused")) + "**\n\n" + html.escape(str(notice))
         else:
@@ -331,6 +370,12 @@ class BuilderPanel(Panel):
                 return False
             self.session.state.load_scene(scene, BUILDER_KEY, keep_q=keep_q, origin=self.session)
         return True
+
+    def _number_handler(self, f: str) -> Callable[[viser.GuiEvent], None]:
+        return lambda event: self._on_number(f)
+
+    def _transform_handler(self, which: str) -> Callable[[viser.GuiEvent], None]:
+        return lambda event: self._on_transform(which)
 
     def _on_number(self, f: str) -> None:
         h = self.numbers[f]
@@ -418,7 +463,8 @@ class BuilderPanel(Panel):
             self._edit(lambda d: set_transform(d, which, xyz, rpy))
 
     def _on_select(self, event: viser.GuiEvent) -> None:
-        i = option_key(self.joint.value, self.joint_options)
+        label = self.joint.value
+        i = self.joint_options.get(label) if isinstance(label, str) else None
         if i is None:
             with self.doc.lock:
                 self.joint.value = f"J{self.doc.selected + 1}"
@@ -493,8 +539,9 @@ class BuilderPanel(Panel):
         with self.doc.lock:
             robot = self.doc.robot
         assert robot.dh is not None
-        return robot_to_yaml(robot, header=SAVE_HEADER.format(
-            dh=robot.dh.convention, length=robot.units.length, angle=robot.units.angle))
+        return robot_to_yaml(
+            robot, header=SAVE_HEADER.format(dh=robot.dh.convention, length=robot.units.length, angle=robot.units.angle)
+        )
 
     def _on_save(self, event: viser.GuiEvent) -> None:
         if self.session.read_only:
@@ -522,7 +569,8 @@ class BuilderPanel(Panel):
         lib = self.session.server.library
         lib.scan()  # the new file appears in the robot picker
         resolved = path.resolve()
-        entry = next((e for k in lib.keys() if (e := lib.get(k)) is not None and e.path.resolve() == resolved), None)
+        entries = [lib.get(k) for k in lib.keys()]
+        entry = next((x for x in entries if x is not None and x.path.resolve() == resolved), None)
         with doc.lock:
             doc.confirm = None
             doc.notice = ("builder.saved", {"name": name})
@@ -543,7 +591,7 @@ class BuilderPanel(Panel):
 
 def _error_line(error: RobotFileError, lang: str) -> str:
     """The error as a robot file would get it, in the tab's language, without the file:line of the draft's YAML text
-    (which the student never sees): "joints[1].theta: theta is the joint variable of revolute joint 2; ...". """
+    (which the student never sees): "joints[1].theta: theta is the joint variable of revolute joint 2; ..."."""
     text = translate_error(error, lang)
     prefix = error.location + ": "
-    return text[len(prefix):] if error.location and text.startswith(prefix) else text
+    return text[len(prefix) :] if error.location and text.startswith(prefix) else text

@@ -37,6 +37,7 @@ class JogPanel(Panel):
         self.message = ""
         self.solutions: list[IKResult] = []
         self.dragging = False
+        self._target_pose: np.ndarray | None = None
         with gui.add_folder(tr("jog.title")):
             self.robot_options = {sr.name: i for i, sr in enumerate(snap.scene.robots)} if snap.scene else {}
             self.robot_pick: viser.GuiDropdownHandle | None = None
@@ -110,14 +111,11 @@ class JogPanel(Panel):
         self._step(axis, self._amount(axis, 1.0 if value == "+" else -1.0))
 
     def _step(self, axis: str, amount: float) -> None:
-        if not self._busy.acquire(blocking=False):  # a step is being solved: coalesce
-            return
-        try:
+        """One step from the current q. Steps are serialised: every click counts, in order."""
+        with self._busy:
             robot = self.robots[self.index]
             res = cartesian_step(robot, self._q(), self._frame(), axis, amount)  # type: ignore[arg-type]
             self._apply(res.code, res.reason, res.q if res.success else None)
-        finally:
-            self._busy.release()
 
     def _on_hold(self, sign: float) -> None:
         """One tick of press-and-hold: move v · dt (or w · dt) with dt the wall-clock time since the last tick."""
@@ -127,7 +125,7 @@ class JogPanel(Panel):
         now = time.monotonic()
         dt = min(now - self._last_hold, 2.0 / HOLD_HZ)
         self._last_hold = now
-        if dt <= 0:
+        if dt <= 0 or self._busy.locked():  # a tick while the last one is still solving: skip it (dt covers it)
             return
         pct = finite_in(self.speed.value, 1, 100) or 25.0
         robot = self.robots[self.index]
@@ -171,13 +169,17 @@ class JogPanel(Panel):
             return
         if np.linalg.norm(quat) < 1e-9:
             return
-        if not self._busy.acquire(blocking=False):
-            return
-        try:
-            res = follow(self.robots[self.index], homogeneous(quat_to_matrix(quat), pos), self._q())
-            self._apply(res.code, res.reason, res.q)
-        finally:
-            self._busy.release()
+        # Coalesce: remember only the newest target; whoever holds the lock solves until none is left, so the
+        # robot always ends at the last pose the user dragged to.
+        self._target_pose = homogeneous(quat_to_matrix(quat), pos)
+        while self._target_pose is not None and self._busy.acquire(blocking=False):
+            try:
+                while self._target_pose is not None:
+                    T, self._target_pose = self._target_pose, None
+                    res = follow(self.robots[self.index], T, self._q())
+                    self._apply(res.code, res.reason, res.q)
+            finally:
+                self._busy.release()
 
     def _on_release(self) -> None:
         """Snap the gizmo back onto the tool (it may have been dragged out of reach)."""
