@@ -19,7 +19,10 @@ SUFFIXES = (".yaml", ".yml", ".urdf")
 
 @dataclass
 class Entry:
-    """One file in the library. scene is the last model that loaded (kept through a broken edit)."""
+    """One file in the library. scene is the last model that loaded (kept through a broken edit).
+
+    memory: the entry was made from a Scene object (a Python script's robots, see app.script), not read from a file;
+    scans neither reload nor drop it, and path only names the folder programs are saved in."""
 
     key: str
     path: Path
@@ -27,6 +30,7 @@ class Entry:
     error: Exception | None = None
     mtime: float = -1.0
     version: int = 0
+    memory: bool = False
 
     @property
     def label(self) -> str:
@@ -73,6 +77,10 @@ class Library:
                 return root
         return p.parent
 
+    def user_dir(self) -> Path | None:
+        """Where a browser's new files (built or imported robots) are saved: the first served directory."""
+        return next((r for r in self.roots if r.is_dir()), None)
+
     def contains(self, path: Path) -> bool:
         """True when path lies under one of the roots (the only files this server reads)."""
         p = path.resolve()
@@ -99,7 +107,7 @@ class Library:
             self._load(entry)
             changed.append(entry)
         with self._lock:
-            for key in [k for k in self.entries if k not in seen]:
+            for key in [k for k, e in self.entries.items() if k not in seen and not e.memory]:
                 del self.entries[key]
         for entry in changed:
             for fn in list(self._listeners):
@@ -118,6 +126,24 @@ class Library:
         else:
             entry.scene, entry.error = scene, None
         entry.version += 1
+
+    def put_scene(self, key: str, scene: Scene, path: Path) -> Entry:
+        """Offer an in-memory scene under `key` (added, or replacing the scene of that key): the scene a Python script
+        shows. path: a file name in the folder where the GUI saves programs for it (the file need not exist)."""
+        with self._lock:
+            entry = self.entries.get(key)
+            if entry is None or not entry.memory:
+                entry = self.entries[key] = Entry(key, path, memory=True)
+            entry.path, entry.scene, entry.error = path, scene, None
+            entry.version += 1
+        return entry
+
+    def drop(self, key: str) -> None:
+        """Forget an in-memory entry (files are dropped by scan when they go)."""
+        with self._lock:
+            entry = self.entries.get(key)
+            if entry is not None and entry.memory:
+                del self.entries[key]
 
     def on_change(self, fn: Callable[[Entry], None]) -> None:
         """Call fn(entry) after an entry (re)loads."""

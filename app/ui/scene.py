@@ -155,11 +155,14 @@ class SceneView:
         if robot.dh is not None:
             other_conv = "modified" if robot.dh.convention == "standard" else "standard"
             nodes.dh_other = convert(robot, other_conv)
+            short = "S" if other_conv == "standard" else "M"  # frames of the other convention: S1 … or M1 …
             for k in range(nj + 2):
                 nodes.dh_frames.append(
                     api.add_frame(f"{base}/dh/{k}", show_axes=True, axes_length=4 * r, axes_radius=0.15 * r,
                                   visible=False, origin_color=(255, 0, 255))
                 )
+                if 1 <= k <= nj:
+                    api.add_label(f"{base}/dh/{k}/label", f"{short}{k}", font_screen_scale=0.8)
             for k in range(nj):
                 nodes.dh_labels.append(
                     api.add_label(f"{base}/f{k + 1}/dh", dh_label(robot, k, self.tr), visible=False,

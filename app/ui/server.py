@@ -14,11 +14,15 @@ from pathlib import Path
 import viser
 from viser import _messages
 
+from app.robotfile.scene import Scene
+
 from .access import Access, SignInBox
 from .i18n import DEFAULT_LANGUAGE, Translator, check_language
 from .library import Entry, Library
+from .panels.script import ScriptOverlay
 from .session import Session
 from .state import RobotState
+from .wire_guard import install as install_wire_guard
 
 # How often robot files are checked for edits [s]: an edit shows in the browser well within a second.
 POLL_INTERVAL = 0.25
@@ -33,6 +37,15 @@ def default_robot_paths() -> list[Path]:
     if here.is_dir():
         return [here]
     return [Path(__file__).resolve().parents[2] / "robots"]
+
+
+def scene_entry_path(scene: Scene, folder: str | Path | None = None) -> Path:
+    """Where an in-memory scene "lives" for the GUI (programs are saved beside it): its own file if it came from one,
+    else <folder or the working directory>/<scene name>.yaml (the file need not exist)."""
+    if scene.source and folder is None:
+        return Path(scene.source).resolve()
+    safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in scene.name).strip("._") or "script"
+    return (Path(folder) if folder is not None else Path.cwd()).resolve() / f"{safe}.yaml"
 
 
 def warm_up() -> None:
@@ -68,14 +81,29 @@ class PendantServer:
         default: str | None = None,
         password: str | None = None,
         presenter_password: str | None = None,
+        scene: Scene | None = None,
+        scene_key: str = "script",
+        scene_dir: str | Path | None = None,
     ) -> None:
+        """scene: also offer this in-memory Scene (a Python script's robots, app.show) under scene_key, shown by
+        default; with a scene and no paths, no robot files are served. scene_dir: the folder the GUI saves programs
+        for that scene in (default: the scene's own file's folder, else the working directory)."""
         self.lang = check_language(lang)
         self.shared = shared
         if presenter_password and not shared:
             raise ValueError("a presenter password only makes sense with --shared (one robot state for every browser)")
         self.access = Access(password or None, presenter_password or None)
-        self.library = Library.from_paths(paths if paths is not None else default_robot_paths())
+        if paths is None:
+            paths = [] if scene is not None else default_robot_paths()
+        self.library = Library.from_paths(paths)
+        # What a script added beside its robots (point clouds, trails, plots); drawn by panels/script.py.
+        self.overlay: ScriptOverlay | None = None
+        if scene is not None:
+            self.library.put_scene(scene_key, scene, scene_entry_path(scene, scene_dir))
+            if default is None:
+                default = scene_key
         self.default_key = default if default is not None else self.library.default_key()
+        install_wire_guard()  # malformed browser messages are dropped, not fatal to their connection
         self.viser = viser.ViserServer(host=host, port=port, verbose=False)
         self._disable_share_tunnel()
         self.viser.gui.configure_theme(show_share_button=False, control_width="medium", brand_color=(0, 114, 178))

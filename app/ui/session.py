@@ -52,6 +52,7 @@ class Session:
         self._dirty = False
         self._built_scene_version = -1
         self._closed = False
+        self._aimed_key: str | None = None
         self.snapshot: Snapshot = state.snapshot()
         self._listener: Callable[[Snapshot], None] = self._on_state
         state.subscribe(self._listener)
@@ -80,7 +81,9 @@ class Session:
                         entry = self.server.library.get(snap.key) if snap.key else None
                         mesh_root = str(self.server.library.root_of(entry.path)) if entry is not None else None
                         self.view = SceneView(self.client.scene, snap.scene, self.tr, self.toggles, mesh_root=mesh_root)
-                        self._aim_camera(snap)
+                        if snap.key != self._aimed_key:  # a reload or a builder edit keeps the student's view
+                            self._aim_camera(snap)
+                            self._aimed_key = snap.key
                 panels = [cls(self) for cls in PANELS]
                 for p in panels:
                     p.build(snap)

@@ -51,6 +51,10 @@ class WireClient:
         data = msgspec.msgpack.encode(message)
         asyncio.run_coroutine_threadsafe(self._ws.send(data), self._loop).result(5)
 
+    def send_raw(self, data: bytes | str) -> None:
+        """Send one frame as given (binary for bytes, text for str): for tests of what the server does with garbage."""
+        asyncio.run_coroutine_threadsafe(self._ws.send(data), self._loop).result(5)
+
     def set_gui(self, uuid: str, value: Any) -> None:
         """What a browser sends when a widget changes."""
         self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})

@@ -37,6 +37,20 @@ def connect(server: PendantServer) -> tuple[WireClient, Session]:
     return client, session
 
 
+def widget(client: WireClient, label: str, kind: str | None = None, timeout: float = 10.0) -> str:
+    """uuid of a widget by label, waiting for it to arrive (a tab's GUI streams in after connecting)."""
+
+    def found() -> bool:
+        try:
+            client.find_gui(label, kind)
+        except KeyError:
+            return False
+        return True
+
+    assert client.wait_for(found, timeout), f"no widget labelled {label!r}"
+    return client.find_gui(label, kind)
+
+
 @pytest.fixture
 def server() -> Iterator[PendantServer]:
     s = PendantServer([ROBOTS], port=0, watch=False, default="scara.yaml")

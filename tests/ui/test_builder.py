@@ -297,3 +297,16 @@ def test_name_collision_asks_before_overwriting(robots_copy: Path) -> None:
         client.close()
     finally:
         server.stop()
+
+
+def test_start_again_from_the_file(server: PendantServer) -> None:
+    client, session = connect(server)
+    builder(session).numbers["a"].value = 123.0
+    assert session.snapshot.key == BUILDER_KEY
+    b = builder(session)
+    b.start.value = b.tr("builder.start_file")  # throw the edits away: the file again
+    assert session.snapshot.key == "scara.yaml"
+    b = builder(session)
+    assert b.doc.draft["joints"][0]["a"] == 400.0 and b.doc.notice is None
+    assert b.doc.expanded  # the builder stays open
+    client.close()

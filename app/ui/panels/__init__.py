@@ -6,18 +6,20 @@ from .access import AccessPanel
 from .base import Panel
 from .builder import BuilderPanel
 from .jog import JogPanel
+from .matlab_import import MatlabImportPanel
 from .picker import PickerPanel
 from .playback import PlaybackPanel
 from .program import ProgramPanel
 from .readout import ReadoutPanel
+from .script import ScriptPanel
 from .teach import TeachPanel
 from .view import ViewPanel
 from .workspace import WorkspacePanel
 
-# Order of the folders in the control panel.
+# Order of the folders in the control panel (ScriptPanel shows only for a Python script's scene, app.show).
 PANELS: tuple[type[Panel], ...] = (
-    AccessPanel, PickerPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel, WorkspacePanel,
-    BuilderPanel,
+    AccessPanel, PickerPanel, ScriptPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel,
+    WorkspacePanel, BuilderPanel, MatlabImportPanel,
 )
 
 __all__ = ["PANELS", "Panel"]

@@ -532,7 +532,7 @@ class BuilderPanel(Panel):
         entry = lib.get(key) if key is not None else None
         if entry is not None and lib.contains(entry.path.parent):
             return entry.path.parent
-        return next((r for r in lib.roots if r.is_dir()), None)
+        return lib.user_dir()
 
     def file_text(self) -> str:
         """The robot being built as robot-file YAML (what Save writes and Download sends)."""

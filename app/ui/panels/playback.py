@@ -104,6 +104,40 @@ class Player:
         self.speed = min(max(float(speed), SPEED_RANGE[0]), SPEED_RANGE[1])
 
 
+def render_gif(
+    client: viser.ClientHandle,
+    show: Callable[[float], object],
+    positions: list[float],
+    width: int,
+    height: int,
+    fps: float,
+    progress: Callable[[float], object] | None = None,
+    cancelled: Callable[[], bool] = lambda: False,
+) -> bytes | None:
+    """An animated GIF rendered frame by frame in one browser: show(p) puts the scene at each position, the browser
+    renders it at width × height px (client.get_render, the viewer's camera), frames play at fps. progress(fraction
+    done) after each frame; returns None when cancelled() turns true. Used by this panel and by app.script.save_gif.
+    Raises what get_render raises (a browser that closed or never answered)."""
+    import imageio.v3 as iio
+
+    # one render first, discarded: a freshly opened viewer can still be settling its camera on the first frame
+    show(positions[0])
+    client.flush()
+    client.get_render(height, width, timeout=GIF_RENDER_TIMEOUT)
+    frames: list[np.ndarray] = []
+    for k, p in enumerate(positions):
+        if cancelled():
+            return None
+        show(p)
+        client.flush()
+        img = client.get_render(height, width, timeout=GIF_RENDER_TIMEOUT)
+        frames.append(np.asarray(img[..., :3], dtype=np.uint8))
+        if progress is not None:
+            progress((k + 1) / len(positions))
+    data: bytes = iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=1000.0 / fps, loop=0)
+    return data
+
+
 @dataclass
 class Source:
     """What is loaded: the timeline, the program trajectory (None for a motion) and a label for file names."""
@@ -548,43 +582,36 @@ class PlaybackPanel(Panel):
         return th
 
     def _gif_worker(self, width: int, height: int, fps: int) -> None:
-        import imageio.v3 as iio
-
         src = self.source
         if src is None:
             return
         period = src.timeline.period
         count = min(MAX_GIF_FRAMES, max(2, math.floor(period * fps + 1e-9) + 1))
         positions = [min(k / fps, period) for k in range(count)]
-        frames: list[np.ndarray] = []
         self.progress.value = 0.0
         self.progress.visible = True
         client = self.session.client
-        try:
-            # one render first, discarded: a freshly opened viewer can still be settling its camera on the first frame
+
+        def show(p: float) -> None:
             with self._lock:
-                self._show(positions[0])
-            client.flush()
-            client.get_render(height, width, timeout=GIF_RENDER_TIMEOUT)
-            for k, p in enumerate(positions):
-                if self._closed:
-                    return
-                with self._lock:
-                    self._show(p)
-                client.flush()
-                img = client.get_render(height, width, timeout=GIF_RENDER_TIMEOUT)
-                frames.append(np.asarray(img[..., :3], dtype=np.uint8))
-                self.progress.value = 100.0 * (k + 1) / count
-            data = iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=1000.0 / fps, loop=0)
+                self._show(p)
+
+        def progress(fraction: float) -> None:
+            self.progress.value = 100.0 * fraction
+
+        try:
+            data = render_gif(client, show, positions, width, height, fps, progress, lambda: self._closed)
         except Exception as e:  # a tab that closed or never answered: say so, keep the tab usable
             if not self._closed:
                 self._status("playback.gif_failed", reason=str(e) or type(e).__name__)
                 self.progress.visible = False
             return
+        if data is None:  # the tab closed
+            return
         self.last_gif = data
         name = safe_file_name(src.name).removesuffix(".program.yaml")
         client.send_file_download(f"{name}.gif", data)
-        self._status("playback.gif_done", frames=len(frames), kb=f"{len(data) / 1000:.0f}")
+        self._status("playback.gif_done", frames=len(positions), kb=f"{len(data) / 1000:.0f}")
         self.progress.visible = False
 
     # --- lifecycle --------------------------------------------------------------------------------------------------

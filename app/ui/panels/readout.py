@@ -14,7 +14,12 @@ from .base import Panel
 
 
 def fmt(values: np.ndarray, digits: int = 3) -> str:
-    return ", ".join(f"{float(v):.{digits}f}" for v in np.atleast_1d(values))
+    """Numbers with a fixed number of decimals; a value that rounds to zero is shown as 0, never -0."""
+    out = []
+    for v in np.atleast_1d(values):
+        s = f"{float(v):.{digits}f}"
+        out.append(s.lstrip("-") if float(s) == 0 else s)
+    return ", ".join(out)
 
 
 def pose_snippet(robot: Robot, q: np.ndarray) -> str:
