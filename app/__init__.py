@@ -2,6 +2,7 @@
 
 The public Python API: load robots and scenes, forward kinematics, Jacobians (later issues add ik, trajectories,
 workspace and show/teach to this namespace). Units are SI throughout: metres and radians.
+show / teach / View drive the browser pendant from a script or a notebook (app/script.py).
 """
 
 from .kinematics import (
@@ -26,11 +27,14 @@ from .kinematics import (
     workspace_stats,
 )
 from .robotfile import RobotFileError, load_robot, load_scene
+from .script import Animation, View, show, teach
 
 __all__ = [
+    "Animation",
     "IKResult",
     "Robot",
     "RobotFileError",
+    "View",
     "condition_number",
     "ctraj",
     "fk",
@@ -45,6 +49,8 @@ __all__ = [
     "load_scene",
     "manipulability",
     "mtraj",
+    "show",
+    "teach",
     "to_modified",
     "to_standard",
     "trapezoidal",

@@ -2,15 +2,32 @@
 
 from __future__ import annotations
 
+import argparse
+
 import numpy as np
 
 from app.kinematics import Robot
 
 
-def pick_robot(path: str, name: str | None) -> tuple[Robot, np.ndarray]:
-    """The robot of a robot or scene file (by name when there are several) and its start pose in file units."""
+def add_robot_options(p: argparse.ArgumentParser) -> None:
+    """--robot (which robot of a scene) and --tip (the tool link of a URDF)."""
+    p.add_argument("--robot", help="robot name, for a scene file with several robots")
+    p.add_argument("--tip", help="for a URDF: the link used as the tool (default: the end of the longest chain, or "
+                   "'tip:' in a <name>.pendant.yaml beside the URDF); `pendant check` lists the candidates")
+
+
+def pick_robot(path: str, name: str | None, tip: str | None = None) -> tuple[Robot, np.ndarray]:
+    """The robot of a robot or scene file (by name when there are several; for a URDF with the given tip link) and
+    its start pose in file units."""
     from app.robotfile import load_scene
 
+    if tip is not None:
+        if not str(path).lower().endswith(".urdf"):
+            raise ValueError(f"--tip applies to URDF files; {path} is not one")
+        from app.robotfile.urdf import load_urdf
+
+        robot = load_urdf(path, tip=tip)
+        return robot, robot.to_file_units(robot.home)
     scene = load_scene(path)
     names = [r.name for r in scene.robots]
     if name is None:

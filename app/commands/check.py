@@ -29,4 +29,8 @@ def run(args: argparse.Namespace) -> int:
             continue
         robots = ", ".join(f"{r.name} ({r.robot.n} joints)" for r in scene.robots)
         print(f"{path}: ok: {robots}")
+        if str(path).lower().endswith(".urdf"):
+            from app.robotfile.urdf import default_tip, tip_candidates
+
+            print(f"  tool link: {default_tip(path)}; candidates for --tip: {', '.join(tip_candidates(path))}")
     return 1 if failed else 0

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from . import add_robot_options
+
 
 def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
@@ -18,7 +20,7 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ign
     fmt.add_argument("--urdf", metavar="OUT", help="write URDF")
     fmt.add_argument("--matlab", metavar="OUT", help="write MATLAB code (.m)")
     fmt.add_argument("--python", metavar="OUT", help="write Python code (.py)")
-    p.add_argument("--robot", help="robot name, for a scene file with several robots")
+    add_robot_options(p)
     p.set_defaults(run=run)
 
 
@@ -28,7 +30,7 @@ def run(args: argparse.Namespace) -> int:
     from . import pick_robot
 
     try:
-        robot, _q = pick_robot(args.file, args.robot)
+        robot, _q = pick_robot(args.file, args.robot, args.tip)
         if args.urdf:
             from app.robotfile.urdf import export_urdf
 

@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from . import pick_robot
+from . import add_robot_options, pick_robot
 
 
 def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
@@ -20,7 +20,7 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ign
     )
     p.add_argument("file", metavar="FILE", help="robot or scene file")
     p.add_argument("q", nargs="*", type=float, metavar="Q", help="joint values in the file's units (default: home)")
-    p.add_argument("--robot", help="robot name, for a scene file with several robots")
+    add_robot_options(p)
     p.add_argument("--frames", action="store_true", help="also print every link frame (base, 1..n, tool)")
     p.set_defaults(run=run)
 
@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     from app.kinematics import fk, fk_frames
 
     try:
-        robot, q_file = pick_robot(args.file, args.robot)
+        robot, q_file = pick_robot(args.file, args.robot, args.tip)
         if args.q:
             if len(args.q) != robot.n:
                 raise ValueError(f"{robot.name} has {robot.n} joints; got {len(args.q)} values")

@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from . import pick_robot
+from . import add_robot_options, pick_robot
 from .fk import pose_json
 
 
@@ -25,7 +25,7 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ign
     p.add_argument("--xyz", nargs=3, type=float, required=True, metavar=("X", "Y", "Z"))
     p.add_argument("--rpy", nargs=3, type=float, metavar=("R", "P", "Y"))
     p.add_argument("--q0", nargs="+", type=float, help="start configuration in file units (default: a cold start)")
-    p.add_argument("--robot", help="robot name, for a scene file with several robots")
+    add_robot_options(p)
     p.add_argument("--tol", type=float, default=1e-9, help="tolerance on position [m] and rotation [rad]")
     p.add_argument("--all", action="store_true", help="list the distinct solutions found (elbow, wrist flips)")
     p.set_defaults(run=run)
@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from app.kinematics.transforms import pose_to_matrix
 
     try:
-        robot, _ = pick_robot(args.file, args.robot)
+        robot, _ = pick_robot(args.file, args.robot, args.tip)
         q0 = None
         if args.q0 is not None:
             if len(args.q0) != robot.n:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import pick_robot
+from . import add_robot_options, pick_robot
 
 
 def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
@@ -18,7 +18,7 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
     )
     p.add_argument("file", metavar="FILE", help="robot or scene file the program is for")
     p.add_argument("program", metavar="PROGRAM", help="program file (*.program.yaml)")
-    p.add_argument("--robot", help="robot name, for a scene file with several robots")
+    add_robot_options(p)
     p.add_argument("--steps", type=int, metavar="N", help="samples per move (e.g. 100, as the seed); default: --rate")
     p.add_argument("--rate", type=float, default=None, metavar="HZ", help="samples per second (default 50)")
     p.add_argument("--csv", metavar="OUT", help="write the CSV here (default: standard output)")
@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     rate = DEFAULT_RATE if args.rate is None else args.rate
     try:
-        robot, q_file = pick_robot(args.file, args.robot)
+        robot, q_file = pick_robot(args.file, args.robot, args.tip)
         program = program_from_yaml(read_text(args.program), robot, args.program, robot_file=Path(args.file).name)
         q0 = program.waypoint(program.start).q if program.start else robot.from_file_units(q_file)
         traj = plan(robot, program, q0, rate=rate, steps=args.steps)

@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import pick_robot
+from . import add_robot_options, pick_robot
 
 VALUES = ("height", "manipulability", "limit_distance")
 MAX_SAMPLES = 50_000_000  # ~1.2 GB of float32 points and q: beyond that a typo, not a request
@@ -29,7 +29,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser], name: s
     p.add_argument("--samples", type=int, default=100_000, metavar="N", help="joint vectors to sample (default 100000)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed for --method uniform (default 0)")
     p.add_argument("--method", choices=("uniform", "grid"), default="uniform", help="sampling (default uniform)")
-    p.add_argument("--robot", help="robot name, for a scene file with several robots")
+    add_robot_options(p)
     p.add_argument(
         "--resolution",
         type=float,
@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
     if out is not None and out.suffix.lower() not in (".ply", ".csv"):
         return _fail(f"--out {args.out}: the file must end in .ply or .csv")
     try:
-        robot, _ = pick_robot(args.file, args.robot)
+        robot, _ = pick_robot(args.file, args.robot, args.tip)
     except (ValueError, OSError) as e:
         return _fail(str(e))
     L = robot.units.length_scale

@@ -722,6 +722,12 @@ def tip_candidates(path: str | Path) -> list[str]:
     return _candidates(_read(path)[1])
 
 
+def default_tip(path: str | Path) -> str:
+    """The tip link load_urdf uses without a `tip` argument: the sidecar's `tip`, else tip_candidates(path)[0]."""
+    p, tree = _read(path)
+    return _sidecar_tip(p) or _candidates(tree)[0]
+
+
 def load_urdf(path: str | Path, tip: str | None = None) -> Robot:
     """A Robot from a URDF file (SI; Robot.units are m and deg for display).
 

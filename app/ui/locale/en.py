@@ -289,4 +289,13 @@ MESSAGES: dict[str, str] = {
     "matlab.warnings": "Warnings:",
     "matlab.exists": "Not saved: {name} exists already.",
     "matlab.saved": "Saved: {names}",
+    "export.title": "Export",
+    "export.robot": "Robot",
+    "export.format": "Export as",
+    "export.format.urdf": "URDF (ROS, Gazebo)",
+    "export.format.matlab": "MATLAB Robotics Toolbox (.m)",
+    "export.format.python": "robotics-toolbox-python (.py)",
+    "export.format.yaml": "Pendant robot file (.yaml)",
+    "export.download": "Download export",
+    "export.failed": "Cannot export this robot: {reason}",
 }

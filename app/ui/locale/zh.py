@@ -289,4 +289,13 @@ MESSAGES: dict[str, str] = {
     "matlab.warnings": "警告：",
     "matlab.exists": "未保存：{name} 已存在。",
     "matlab.saved": "已保存：{names}",
+    "export.title": "导出",
+    "export.robot": "机器人",
+    "export.format": "导出为",
+    "export.format.urdf": "URDF（ROS、Gazebo）",
+    "export.format.matlab": "MATLAB 机器人工具箱（.m）",
+    "export.format.python": "robotics-toolbox-python（.py）",
+    "export.format.yaml": "Pendant 机器人文件（.yaml）",
+    "export.download": "下载导出文件",
+    "export.failed": "无法导出该机器人：{reason}",
 }

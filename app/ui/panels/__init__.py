@@ -5,6 +5,7 @@ from __future__ import annotations
 from .access import AccessPanel
 from .base import Panel
 from .builder import BuilderPanel
+from .export import ExportPanel
 from .jog import JogPanel
 from .matlab_import import MatlabImportPanel
 from .picker import PickerPanel
@@ -19,7 +20,7 @@ from .workspace import WorkspacePanel
 # Order of the folders in the control panel (ScriptPanel shows only for a Python script's scene, app.show).
 PANELS: tuple[type[Panel], ...] = (
     AccessPanel, PickerPanel, ScriptPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel,
-    WorkspacePanel, BuilderPanel, MatlabImportPanel,
+    WorkspacePanel, BuilderPanel, MatlabImportPanel, ExportPanel,
 )
 
 __all__ = ["PANELS", "Panel"]

@@ -1,0 +1,239 @@
+"""Untrusted browsers on a real server: garbage over the websocket never ends a session or the server, and a tab that
+leaves mid-playback, mid-workspace or mid-GIF leaves no thread of ours and no session behind."""
+
+from __future__ import annotations
+
+import gc
+import math
+import threading
+import weakref
+from collections.abc import Iterator
+from typing import Any
+
+import msgspec
+import numpy as np
+import pytest
+
+from app.kinematics import fk
+from app.ui import wire_guard
+from app.ui.panels import workspace as ws
+from app.ui.panels.jog import JogPanel
+from app.ui.panels.playback import PlaybackPanel
+from app.ui.panels.teach import TeachPanel
+from app.ui.server import PendantServer
+from app.ui.session import Session
+from app.ui.wsclient import WireClient
+
+from .conftest import connect, wait_until
+
+
+def our_threads() -> list[str]:
+    """The server's own threads (every thread Pendant starts is named pendant-...); viser's pool is not ours."""
+    return sorted(t.name for t in threading.enumerate() if t.name.startswith("pendant-") and t.is_alive())
+
+
+def tool_node(session: Session) -> str:
+    assert session.snapshot.scene is not None
+    return f"/pendant/r0/f{len(session.snapshot.scene.robots[0].robot.joints) + 1}"
+
+
+def follows(client: WireClient, session: Session, deg: float) -> bool:
+    """Move J1 to deg over the wire; True when this client's tool frame arrives at fk of it."""
+    robot = session.snapshot.scene.robots[0].robot  # type: ignore[union-attr]
+    q = session.state.snapshot().q[0].copy()
+    q[0] = math.radians(deg)
+    target = fk(robot, q)[:3, 3]
+    client.set_gui(client.find_gui("J1"), deg)
+    node = tool_node(session)
+    return client.wait_for(lambda: np.allclose(client.positions.get(node, (9e9,) * 3), target, atol=1e-5), 10)
+
+
+def pack(message: Any) -> bytes:
+    return msgspec.msgpack.encode(message)
+
+
+def test_garbage_never_ends_the_session_or_the_server(server: PendantServer) -> None:
+    client, session = connect(server)
+    teach = session.panel(TeachPanel)
+    slider = teach.groups[0].sliders[0]
+    lo, hi = slider.min, slider.max
+    j1 = client.find_gui("J1")
+    robot_dd = client.find_gui("Robot file")
+    step_dd = client.find_gui("Step")
+    name_text = client.find_gui("Name")
+    # the jog panel's gizmo, to have a transform control to send NaN to
+    client.set_gui(client.find_gui("Drag the tool"), True)
+    jog = session.panel(JogPanel)
+    assert wait_until(lambda: jog.gizmo is not None)
+    assert client.wait_for(lambda: "/pendant/jog/gizmo" in client.nodes)
+    q_before = session.state.snapshot().q[0].copy()
+    dropped_before = wire_guard.dropped
+
+    frames: list[bytes | str] = [
+        b"",
+        b"\x00\x01\x02 not msgpack \xff\xfe",
+        "a text frame",
+        pack([1, 2, 3]),
+        pack({"no": "type"}),
+        pack({"type": "NoSuchMessage", "x": 1}),
+        pack({"type": "GuiUpdateMessage"}),  # fields missing
+        pack({"type": "GuiUpdateMessage", "uuid": "no-such-uuid", "updates": {"value": 1.0}}),
+        pack({"type": "GuiUpdateMessage", "uuid": ["a", "list"], "updates": {"value": 1.0}}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": "not a dict"}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"max": 1e9, "min": -1e9}}),  # widen the limits
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"value": 10.0, "disabled": False}}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"nonsense": 1}}),
+        pack({"type": "GuiUpdateMessage", "uuid": robot_dd, "updates": {"options": ["../../etc/passwd"]}}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"value": {"a": 1}}}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"value": [1.0, 2.0, 3.0]}}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"value": list(range(1000))}}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"value": "x" * 1_000_000}}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"value": float("nan")}}),
+        pack({"type": "GuiUpdateMessage", "uuid": j1, "updates": {"value": float("inf")}}),
+        pack({"type": "GuiUpdateMessage", "uuid": robot_dd, "updates": {"value": {"k": "v"}}}),
+        pack({"type": "GuiUpdateMessage", "uuid": robot_dd, "updates": {"value": "y" * 1_000_000}}),
+        pack({"type": "GuiUpdateMessage", "uuid": step_dd, "updates": {"value": [["nested"]]}}),
+        pack({"type": "GuiUpdateMessage", "uuid": name_text, "updates": {"value": "z" * 1_000_000}}),
+        pack({"type": "GuiUpdateMessage", "uuid": name_text, "updates": {"value": {"a": [1, 2]}}}),
+        pack({"type": "TransformControlsUpdateMessage", "name": "/pendant/jog/gizmo", "owner": "",
+              "wxyz": (float("nan"), 0.0, 0.0, 0.0), "position": (0.1, float("nan"), 0.2)}),
+        pack({"type": "TransformControlsUpdateMessage", "name": "/pendant/jog/gizmo", "owner": "",
+              "wxyz": "1,0,0,0", "position": {"x": 1}}),
+        pack({"type": "TransformControlsUpdateMessage", "name": "/pendant/jog/gizmo", "owner": "",
+              "wxyz": (1.0, 0.0), "position": (0.0, 0.0, 0.0, 0.0, 0.0)}),
+        pack({"type": "ViewerCameraMessage", "wxyz": (float("nan"),) * 4, "position": (0, 0, 0), "fov": "wide",
+              "near": 0.01, "far": 100.0, "image_height": 480, "image_width": 640, "look_at": (0, 0, 0),
+              "up_direction": (0, 0, 1)}),
+        pack({"type": "FileTransferStartUpload", "source_component_uuid": j1, "transfer_uuid": "t",
+              "filename": "../../x", "mime_type": "text/plain", "part_count": "many", "size_bytes": -5}),
+        pack({"type": "FileTransferPart", "source_component_uuid": None, "transfer_uuid": "nope", "part_index": 0,
+              "content": b"abc"}),
+        pack({"type": "GuiButtonHoldMessage", "uuid": j1, "frequency": float("nan")}),
+        pack({"type": "ShareUrlRequest"}),  # the public tunnel stays off
+    ]
+    for f in frames:
+        client.send_raw(f)
+    # the same connection still works, and nothing above reached the robot
+    assert follows(client, session, 33.0)
+    assert client.find_gui("J1") == j1 and not client.errors
+    assert server.session(session.client.client_id) is session and not session._closed
+    q = session.state.snapshot().q[0]
+    assert np.all(np.isfinite(q)) and q[0] == pytest.approx(math.radians(33.0)) and np.allclose(q[1:], q_before[1:])
+    assert (slider.min, slider.max) == (lo, hi)  # the limits were not widened
+    assert session.panel(TeachPanel) is teach and teach.groups[0].sliders[0] is slider
+    assert wire_guard.dropped - dropped_before >= 25  # the undecodable and ill-typed ones never reached viser
+    # the server serves a new browser normally
+    other, other_session = connect(server)
+    assert follows(other, other_session, -20.0)
+    assert session.state.snapshot().q[0][0] == pytest.approx(math.radians(33.0))  # private mode: A is untouched
+    other.close()
+    client.close()
+
+
+def test_checked_keeps_good_messages() -> None:
+    """The guard passes what a real browser sends, as viser would decode it."""
+    m = wire_guard.checked(pack({"type": "GuiUpdateMessage", "uuid": "u", "updates": {"value": 12}}))
+    assert m.updates == {"value": 12}
+    m = wire_guard.checked(pack({"type": "GuiUpdateMessage", "uuid": "u", "updates": {"value": [1, 2.5, 3]}}))
+    assert m.updates == {"value": [1, 2.5, 3]}
+    m = wire_guard.checked(pack({"type": "TransformControlsUpdateMessage", "name": "/g", "owner": "",
+                                 "wxyz": [1, 0, 0, 0], "position": [0.5, 0, 1]}))
+    assert tuple(m.position) == (0.5, 0, 1)
+    with pytest.raises(wire_guard.Refused):
+        wire_guard.checked(pack({"type": "TransformControlsUpdateMessage", "name": "/g", "owner": "",
+                                 "wxyz": [1, 0, 0, 0], "position": [0.5, float("-inf"), 1]}))
+
+
+# --- a tab that leaves mid-work ----------------------------------------------------------------------------------------
+class FakeClock:
+    def __init__(self) -> None:
+        self.now = 1000.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+@pytest.fixture
+def held_workspace(monkeypatch: pytest.MonkeyPatch) -> Iterator[threading.Event]:
+    """The workspace computation holds after its first chunk until released (a deterministic "mid-run")."""
+    release = threading.Event()
+    real = ws.workspace
+
+    def held(*args: Any, **kwargs: Any) -> Any:
+        progress = kwargs["progress"]
+
+        def report(f: float) -> None:
+            progress(f)
+            release.wait(10)
+
+        kwargs["progress"] = report
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(ws, "workspace", held)
+    yield release
+    release.set()
+
+
+def leave_and_check(server: PendantServer, client: WireClient, session: weakref.ref[Session]) -> None:
+    """Close the tab (the caller holds only a weak reference to its session); then no thread of ours is alive and
+    the session, with its panels, widgets and arrays, is garbage."""
+    s = session()
+    assert s is not None
+    cid = s.client.client_id
+    del s
+    client.close()
+    assert wait_until(lambda: server.session(cid) is None)
+    assert wait_until(lambda: our_threads() == [], timeout=10), our_threads()
+    assert wait_until(lambda: (gc.collect(), session() is None)[1], timeout=10), referrers(session)
+
+
+def referrers(ref: weakref.ref[Session]) -> str:
+    obj = ref()
+    return "the session is still referenced by: " + ", ".join(
+        type(r).__name__ for r in gc.get_referrers(obj) if r is not globals()
+    )
+
+
+def test_leaving_mid_playback(server: PendantServer) -> None:
+    client, session = connect(server)
+    playback = session.panel(PlaybackPanel)
+    playback.clock = FakeClock()  # type: ignore[assignment]  # the playhead stands still: it plays until we leave
+    playback.play()
+    assert playback._worker is not None and playback._worker.is_alive()
+    assert any(n.startswith("pendant-playback-") for n in our_threads())
+    ref = weakref.ref(session)
+    del playback, session
+    leave_and_check(server, client, ref)
+
+
+def test_leaving_mid_workspace(server: PendantServer, held_workspace: threading.Event) -> None:
+    client, session = connect(server)
+    panel = session.panel(ws.WorkspacePanel)
+    store = panel.store
+    assert store is not None
+    client.set_gui(panel.samples._impl.uuid, "1M")
+    assert wait_until(lambda: store.settings.samples == "1M")
+    client.click(panel.compute._impl.uuid)
+    assert wait_until(lambda: store.job is not None and store.job.progress > 0)
+    assert any(n.startswith("pendant-workspace-") for n in our_threads())
+    job = store.job
+    cid = session.client.client_id
+    ref = weakref.ref(session)
+    del panel, store, session
+    client.close()
+    assert wait_until(lambda: server.session(cid) is None)
+    assert job.abandoned
+    held_workspace.set()  # the next chunk boundary sees the abandoned job and stops
+    del job
+    leave_and_check(server, client, ref)
+
+
+def test_leaving_mid_gif(server: PendantServer) -> None:
+    client, session = connect(server)
+    playback = session.panel(PlaybackPanel)
+    th = playback.record_gif(64, 64, 5)  # the wire client never answers a render request: it waits for the browser
+    assert th is not None and th.is_alive()
+    assert wait_until(lambda: any(n.startswith("pendant-gif-") for n in our_threads()))
+    ref = weakref.ref(session)
+    del playback, th, session
+    leave_and_check(server, client, ref)
