@@ -14,7 +14,7 @@ from math import pi
 import numpy as np
 
 import app
-from app.kinematics import DHRow, DHTable, Units, robot_from_dh
+from app.kinematics import DHRow, DHTable, Units, fk, robot_from_dh
 from app.kinematics.transforms import transl
 
 mm = 1e-3  # the seed's lengths are millimetres
@@ -60,8 +60,9 @@ def main() -> dict[str, list[float]]:
 
     view.serve_forever()  # keep the view up until Ctrl-C (headless: returns at once)
     q = [float(x) for x in view.q]
+    tool = [float(x) for x in fk(Scara, view.q)[:3, 3]]
     view.close()
-    return {"q": q}
+    return {"q": q, "tool_m": tool}
 
 
 if __name__ == "__main__":

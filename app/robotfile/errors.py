@@ -93,6 +93,13 @@ def _fmt(template: str, params: Mapping[str, Any]) -> str:
         return template
 
 
+def register(templates: dict[str, str]) -> None:
+    """Add the error codes of another file format (URDF, MATLAB, programs); a code is never redefined."""
+    for code, text in templates.items():
+        if TEMPLATES.setdefault(code, text) != text:
+            raise ValueError(f"error code {code!r} is defined twice with different texts")
+
+
 class RobotFileError(ValueError):
     """A robot or scene file problem. str(): "file:line: key.path: message".
 

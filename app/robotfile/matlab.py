@@ -33,9 +33,9 @@ from app.kinematics.chain import Array, DHRow, DHTable, Robot, Units
 from app.kinematics.dh import robot_from_dh
 from app.kinematics.fk import fk
 
-from .errors import TEMPLATES, RobotFileError
+from .errors import RobotFileError, register
 from .loader import DEFAULT_QD_MAX_PRISMATIC, DEFAULT_QD_MAX_REVOLUTE, read_text, robot_from_yaml
-from .writer import format_number, format_text, robot_to_yaml
+from .writer import FileNumbers, format_text, robot_to_yaml
 
 # code -> English template for MATLAB import problems, registered into errors.TEMPLATES (as urdf.py does).
 MATLAB_TEMPLATES: dict[str, str] = {
@@ -53,8 +53,7 @@ MATLAB_TEMPLATES: dict[str, str] = {
     "matlab_mixed": "robot {robot} mixes standard and modified DH links; one table is all standard or all modified",
     "matlab_qlim_order": "joint {joint} of robot {robot}: the lower limit {low} is above the upper limit {high}",
 }
-for _code, _text in MATLAB_TEMPLATES.items():
-    TEMPLATES.setdefault(_code, _text)
+register(MATLAB_TEMPLATES)
 
 MAX_SCRIPT_CHARS = 1_000_000
 # A length above this in the script means its lengths are millimetres (no robot arm is 10 m long).
@@ -1694,17 +1693,8 @@ def _slug(name: str) -> str:
     return s[:40]
 
 
-class _Fmt:
-    """Numbers and transforms in a file's units (writer.format_number does the digits)."""
-
-    def __init__(self, units: Units) -> None:
-        self.units = units
-
-    def length(self, si: float) -> str:
-        return format_number(si, self.units.length_scale)
-
-    def angle(self, si: float) -> str:
-        return format_number(si, self.units.angle_scale, pi_ok=self.units.angle == "rad")
+class _Fmt(FileNumbers):
+    """The robot-file writer's numbers, plus transforms as MATLAB-like step lists."""
 
     def steps(self, steps: list[Step]) -> str:
         parts = []
@@ -1716,9 +1706,7 @@ class _Fmt:
         """A transform as a list of steps when known (exact), else {xyz, rpy}; None for the identity."""
         if steps is not None:
             return self.steps(steps) if steps else None
-        from .writer import _Fmt as WriterFmt  # the robot file writer's {xyz, rpy} form
-
-        return WriterFmt(self.units).transform(T)
+        return self.transform(T)
 
 
 def _choose_units(robots: list[SerialV]) -> tuple[Units, str]:

@@ -34,7 +34,7 @@ import numpy as np
 
 from app.kinematics.chain import Array, Robot, Units, _frozen
 
-from .errors import TEMPLATES, RobotFileError
+from .errors import RobotFileError, register
 from .loader import V, compose, read_configuration, read_text, read_units
 from .writer import atomic_write_text, format_number, format_text
 
@@ -64,8 +64,7 @@ PROGRAM_TEMPLATES: dict[str, str] = {
     "program_joints": "the program's waypoints have {got} joint values, the robot {robot} has {expected}",
     "too_many": "at most {limit} {what} are allowed, got {count}",
 }
-for _code, _text in PROGRAM_TEMPLATES.items():
-    TEMPLATES.setdefault(_code, _text)
+register(PROGRAM_TEMPLATES)
 
 
 @dataclass(frozen=True, eq=False)

@@ -34,7 +34,7 @@ import numpy as np
 from ..kinematics.chain import Array, Joint, Mimic, Robot, Units
 from ..kinematics.fk import fk_frames
 from ..kinematics.transforms import homogeneous, matrix_to_rpy, rpy_to_matrix
-from .errors import TEMPLATES, RobotFileError
+from .errors import RobotFileError, register
 from .writer import atomic_write_text
 
 if TYPE_CHECKING:
@@ -91,8 +91,7 @@ URDF_TEMPLATES: dict[str, str] = {
     "urdf_none_found": "no .urdf file in this folder or its urdf/ folder",
     "urdf_several": "several URDF files {names}; name the one to load",
 }
-for _code, _text in URDF_TEMPLATES.items():
-    TEMPLATES.setdefault(_code, _text)
+register(URDF_TEMPLATES)
 
 
 def _error(

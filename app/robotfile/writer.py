@@ -92,7 +92,9 @@ def format_text(s: str) -> str:
     return json.dumps(s, ensure_ascii=False)
 
 
-class _Fmt:
+class FileNumbers:
+    """Numbers and transforms written in a robot file's units (format_number does the digits)."""
+
     def __init__(self, units: Units) -> None:
         self.units = units
 
@@ -157,7 +159,7 @@ def robot_to_yaml(robot: Robot, units: Units | None = None, *, header: str | Non
     if robot.dh is None:
         raise ValueError(f"robot {robot.name} has no DH table; only DH robots can be written as robot files")
     units = units or robot.units
-    f = _Fmt(units)
+    f = FileNumbers(units)
     rows = robot.dh.rows
     revolute = [r.kind == "revolute" for r in rows]
     out: list[str] = []

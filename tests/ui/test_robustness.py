@@ -174,13 +174,9 @@ def held_workspace(monkeypatch: pytest.MonkeyPatch) -> Iterator[threading.Event]
     release.set()
 
 
-def leave_and_check(server: PendantServer, client: WireClient, session: weakref.ref[Session]) -> None:
+def leave_and_check(server: PendantServer, client: WireClient, cid: int, session: weakref.ref[Session]) -> None:
     """Close the tab (the caller holds only a weak reference to its session); then no thread of ours is alive and
     the session, with its panels, widgets and arrays, is garbage."""
-    s = session()
-    assert s is not None
-    cid = s.client.client_id
-    del s
     client.close()
     assert wait_until(lambda: server.session(cid) is None)
     assert wait_until(lambda: our_threads() == [], timeout=10), our_threads()
@@ -201,9 +197,9 @@ def test_leaving_mid_playback(server: PendantServer) -> None:
     playback.play()
     assert playback._worker is not None and playback._worker.is_alive()
     assert any(n.startswith("pendant-playback-") for n in our_threads())
-    ref = weakref.ref(session)
+    cid, ref = session.client.client_id, weakref.ref(session)
     del playback, session
-    leave_and_check(server, client, ref)
+    leave_and_check(server, client, cid, ref)
 
 
 def test_leaving_mid_workspace(server: PendantServer, held_workspace: threading.Event) -> None:
@@ -225,7 +221,7 @@ def test_leaving_mid_workspace(server: PendantServer, held_workspace: threading.
     assert job.abandoned
     held_workspace.set()  # the next chunk boundary sees the abandoned job and stops
     del job
-    leave_and_check(server, client, ref)
+    leave_and_check(server, client, cid, ref)
 
 
 def test_leaving_mid_gif(server: PendantServer) -> None:
@@ -234,6 +230,6 @@ def test_leaving_mid_gif(server: PendantServer) -> None:
     th = playback.record_gif(64, 64, 5)  # the wire client never answers a render request: it waits for the browser
     assert th is not None and th.is_alive()
     assert wait_until(lambda: any(n.startswith("pendant-gif-") for n in our_threads()))
-    ref = weakref.ref(session)
+    cid, ref = session.client.client_id, weakref.ref(session)
     del playback, th, session
-    leave_and_check(server, client, ref)
+    leave_and_check(server, client, cid, ref)

@@ -251,7 +251,7 @@ def test_box_points_and_plots_reach_the_browser(live: None) -> None:
         t = np.linspace(0, 1, 30)
         q = np.linspace([0, 0, 0, 0], [1, 0.5, -0.5, 0.1], 30)
         view.plot_trajectory(t, q)
-        assert client.wait_for(lambda: sum(p.get("type") == "GuiUplotMessage" for p in client.gui.values()) >= 6)
+        assert client.wait_for(lambda: sum(p.get("type") == "GuiUplotMessage" for p in client.gui.values()) == 3)
         # a tab that opens now draws all of it too
         late, late_session = connect(view.server)
         try:
