@@ -24,7 +24,7 @@ ENV PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_NO_CACHE_DIR=1
 WORKDIR /src
 COPY pyproject.toml README.md ./
 COPY app ./app
-RUN python -m venv /opt/pendant/venv && /opt/pendant/venv/bin/pip install --only-binary=:all: .
+RUN python -m venv /opt/pendant/venv && /opt/pendant/venv/bin/python -m pip install --only-binary=:all: .
 
 # --- runtime ------------------------------------------------------------------------------------------------------
 FROM python:3.11-slim

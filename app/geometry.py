@@ -5,12 +5,13 @@ segments between consecutive joint axes, routed along their common normal (for a
 segments); a base plate and a tool flange. Sizes scale with the robot, so a 3 m FANUC and a 0.4 m leg both look right.
 The viewer and the URDF exporter draw the same primitives.
 
-Each Visual is expressed in one of the frames fk_frames returns: index 0 = base, i + 1 = joint i's link frame,
+Each Shape is expressed in one of the frames fk_frames returns: index 0 = base, i + 1 = joint i's link frame,
 nj + 1 = the tool frame.
 """
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
 
@@ -27,13 +28,22 @@ if TYPE_CHECKING:
 Role = Literal["base", "joint", "link", "rail", "slider", "tool"]
 
 
+Kind = Literal["box", "cylinder", "sphere"]
+
+
 @dataclass(frozen=True, eq=False)
-class Visual:
-    """A mesh [m] fixed in frame `frame` (an index into fk_frames' output), drawn in the colour of its role."""
+class Shape:
+    """A primitive fixed in frame `frame` (an index into fk_frames' output), drawn in the colour of its role.
+
+    kind/size as URDF has them: box (x, y, z); cylinder (radius, length) along its local z; sphere (radius,) [m];
+    T (4, 4): its pose in that frame, centred on the primitive.
+    """
 
     frame: int
     role: Role
-    mesh: trimesh.Trimesh
+    kind: Kind
+    size: tuple[float, ...]
+    T: np.ndarray
 
 
 def robot_size(robot: Robot) -> float:
@@ -52,12 +62,15 @@ def link_radius(robot: Robot) -> float:
     return 0.025 * robot_size(robot)
 
 
-def _segment(p0: np.ndarray, p1: np.ndarray, radius: float) -> trimesh.Trimesh | None:
-    import trimesh
-
-    if np.linalg.norm(p1 - p0) < 1e-9:
-        return None
-    return trimesh.creation.cylinder(radius=radius, segment=np.array([p0, p1]), sections=16)
+def _segment(frame: int, p0: np.ndarray, p1: np.ndarray, radius: float) -> list[Shape]:
+    """A cylinder from p0 to p1 (3,) [m] in `frame`; nothing for a zero-length segment."""
+    d = p1 - p0
+    length = float(np.linalg.norm(d))
+    if length < 1e-9:
+        return []
+    T = _along(np.eye(4), d / length)
+    T[:3, 3] = (p0 + p1) / 2
+    return [Shape(frame, "link", "cylinder", (radius, length), T)]
 
 
 def _along(T: np.ndarray, axis: np.ndarray) -> np.ndarray:
@@ -98,47 +111,26 @@ def _route(p0: np.ndarray, z0: np.ndarray, p1: np.ndarray, z1: np.ndarray) -> li
     return out
 
 
-def robot_visuals(robot: Robot) -> list[Visual]:
-    """The primitives that draw `robot`, each in the frame it moves with."""
-    import trimesh
-
+def robot_shapes(robot: Robot) -> list[Shape]:
+    """The primitives that draw `robot`, each in the frame it moves with (viewer and URDF export alike)."""
     r = link_radius(robot)
     nj = len(robot.joints)
-    out: list[Visual] = []
-
-    def add(frame: int, role: Role, mesh: trimesh.Trimesh | None) -> None:
-        if mesh is not None:
-            out.append(Visual(frame, role, mesh))
-
-    plate = trimesh.creation.cylinder(radius=4 * r, height=r)
-    plate.apply_translation([0, 0, -r / 2])
-    add(0, "base", plate)
-
-    # Joint axes expressed in the frame of the link they are fixed to.
-    def motion_in_child(i: int) -> np.ndarray:
-        """Joint i's motion frame (at q) expressed in its own link frame i: post_i⁻¹."""
-        return np.linalg.inv(robot.joints[i].post)
+    out: list[Shape] = [Shape(0, "base", "cylinder", (4 * r, r), _at([0.0, 0.0, -r / 2]))]
 
     children: dict[int, list[int]] = {}
     for i, j in enumerate(robot.joints):
         children.setdefault(j.parent, []).append(i)
 
     for i, j in enumerate(robot.joints):
-        M = motion_in_child(i)
+        M = np.linalg.inv(j.post)  # joint i's motion frame expressed in its own link frame i
         axis_T = _along(M, j.axis)
         if j.is_revolute:
-            cyl = trimesh.creation.cylinder(radius=1.6 * r, height=4 * r, sections=24)
-            cyl.apply_transform(axis_T)
-            add(i + 1, "joint", cyl)
+            out.append(Shape(i + 1, "joint", "cylinder", (1.6 * r, 4 * r), axis_T))
         else:
             lo, hi = (float(np.clip(x + j.offset, -10, 10)) for x in j.qlim)
-            rail = trimesh.creation.box(extents=[1.2 * r, 1.2 * r, max(hi - lo, 2 * r)])
-            rail.apply_translation([0, 0, (lo + hi) / 2])
-            rail.apply_transform(_along(j.origin, j.axis))
-            add(j.parent + 1, "rail", rail)
-            block = trimesh.creation.box(extents=[2.4 * r, 2.4 * r, 2.4 * r])
-            block.apply_transform(axis_T)
-            add(i + 1, "slider", block)
+            rail = _along(j.origin, j.axis) @ _at([0.0, 0.0, (lo + hi) / 2])
+            out.append(Shape(j.parent + 1, "rail", "box", (1.2 * r, 1.2 * r, max(hi - lo, 2 * r)), rail))
+            out.append(Shape(i + 1, "slider", "box", (2.4 * r, 2.4 * r, 2.4 * r), axis_T))
         # the link: from this joint's axis to each child's axis (or to the tool point at the tip)
         p0, z0 = M[:3, 3], M[:3, :3] @ j.axis
         targets = [(robot.joints[c].origin[:3, 3], robot.joints[c].origin[:3, :3] @ robot.joints[c].axis)
@@ -147,31 +139,41 @@ def robot_visuals(robot: Robot) -> list[Visual]:
             targets.append((robot.tool[:3, 3], robot.tool[:3, 2]))
         for p1, z1 in targets:
             pts = _route(p0, z0, p1, z1)
-            for a, b in zip(pts[:-1], pts[1:]):
-                add(i + 1, "link", _segment(a, b, r))
-            for p in pts[1:-1]:
-                add(i + 1, "link", trimesh.creation.icosphere(subdivisions=1, radius=r).apply_translation(p))
+            for a, b in itertools.pairwise(pts):
+                out += _segment(i + 1, a, b, r)
+            out += [Shape(i + 1, "link", "sphere", (r,), _at(p)) for p in pts[1:-1]]
 
     # from the base to the first joints' axes
     for c in children.get(-1, []):
         jc = robot.joints[c]
         pts = _route(np.zeros(3), np.array([0.0, 0.0, 1.0]), jc.origin[:3, 3], jc.origin[:3, :3] @ jc.axis)
-        for a, b in zip(pts[:-1], pts[1:]):
-            add(0, "link", _segment(a, b, r))
+        for a, b in itertools.pairwise(pts):
+            out += _segment(0, a, b, r)
 
-    flange = trimesh.creation.cylinder(radius=1.8 * r, height=0.6 * r, sections=24)
-    flange.apply_translation([0, 0, -0.3 * r])
-    add(nj + 1, "tool", flange)
+    out.append(Shape(nj + 1, "tool", "cylinder", (1.8 * r, 0.6 * r), _at([0.0, 0.0, -0.3 * r])))
     return out
 
 
-def merged_by_frame(visuals: list[Visual]) -> dict[tuple[int, Role], trimesh.Trimesh]:
+def _at(p: list[float] | np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = p
+    return T
+
+
+def shape_mesh(shape: Shape) -> trimesh.Trimesh:
+    """The shape as a mesh in its frame [m]."""
+    mesh = primitive_mesh(shape.kind, shape.size)
+    mesh.apply_transform(shape.T)
+    return mesh
+
+
+def merged_by_frame(shapes: list[Shape]) -> dict[tuple[int, Role], trimesh.Trimesh]:
     """One mesh per (frame, role): fewer scene nodes to send and update."""
     import trimesh
 
     groups: dict[tuple[int, Role], list[trimesh.Trimesh]] = {}
-    for v in visuals:
-        groups.setdefault((v.frame, v.role), []).append(v.mesh)
+    for sh in shapes:
+        groups.setdefault((sh.frame, sh.role), []).append(shape_mesh(sh))
     return {k: trimesh.util.concatenate(ms) for k, ms in groups.items()}
 
 
@@ -199,20 +201,7 @@ def primitive_mesh(kind: str, size: tuple[float, ...]) -> trimesh.Trimesh:
     if kind == "box":
         return trimesh.creation.box(extents=size)
     if kind == "cylinder":
-        return trimesh.creation.cylinder(radius=size[0], height=size[1], sections=24)
+        return trimesh.creation.cylinder(radius=size[0], height=size[1], sections=20)
     if kind == "sphere":
-        return trimesh.creation.icosphere(subdivisions=2, radius=size[0])
+        return trimesh.creation.icosphere(subdivisions=1, radius=size[0])
     raise ValueError(f"unknown primitive {kind!r}; expected box, cylinder or sphere")
-
-
-def urdf_meshes(robot: Robot, root: str | None) -> list[tuple[int, trimesh.Trimesh, tuple[float, float, float] | None]]:
-    """(frame index, mesh in that frame [m], rgb or None) for every <visual> of the URDF the robot was loaded from."""
-    from app.robotfile.urdf import urdf_visuals
-
-    assert robot.source is not None
-    out = []
-    for v in urdf_visuals(robot.source, root=root):
-        mesh = v.geometry.copy() if not hasattr(v.geometry, "kind") else primitive_mesh(v.geometry.kind, v.geometry.size)
-        mesh.apply_transform(v.T_frame_visual)
-        out.append((v.frame, mesh, None if v.rgba is None else tuple(v.rgba[:3])))
-    return out

@@ -31,8 +31,8 @@ from typing import TYPE_CHECKING, Any, Literal, NamedTuple
 
 import numpy as np
 
+from ..geometry import Shape, link_radius, robot_shapes
 from ..kinematics.chain import Array, Joint, Mimic, Robot, Units
-from ..kinematics.fk import fk_frames
 from ..kinematics.transforms import homogeneous, matrix_to_rpy, rpy_to_matrix
 from .errors import RobotFileError, register
 from .writer import atomic_write_text
@@ -164,16 +164,6 @@ def _unique_names(robot: Robot) -> list[str]:
     return names
 
 
-def _robot_size(robot: Robot) -> float:
-    """A length [m] the drawn primitives scale with: the spread of the frame origins over a few configurations."""
-    qs = [np.asarray(robot.home, dtype=np.float64), np.zeros(robot.n)]
-    lim = np.where(np.isfinite(robot.qlim), robot.qlim, 0.0)
-    qs += [lim[:, 0], lim[:, 1], lim.mean(axis=1)]
-    pts = np.concatenate([fk_frames(robot, q)[:, :3, 3] for q in qs])
-    size = float(np.max(np.linalg.norm(pts - pts.mean(axis=0), axis=1))) * 2.0
-    return size if size > 1e-6 else 0.1
-
-
 @dataclass
 class _Xml:
     """A tiny indented XML writer (elements in, text out) — enough for URDF, no dependency."""
@@ -198,45 +188,6 @@ def _attr(v: str) -> str:
     return v.replace("&", "&amp;").replace('"', "&quot;").replace("<", "&lt;").replace(">", "&gt;")
 
 
-@dataclass(frozen=True)
-class _Shape:
-    """One drawn primitive: kind, size (box: x y z; cylinder: radius length; sphere: radius) [m], pose in its link."""
-
-    kind: Literal["box", "cylinder", "sphere"]
-    size: tuple[float, ...]
-    T: Array
-    material: str
-
-
-def _segment(p0: Array, p1: Array, radius: float, material: str) -> list[_Shape]:
-    d = np.asarray(p1, dtype=np.float64) - np.asarray(p0, dtype=np.float64)
-    length = float(np.linalg.norm(d))
-    if length < 1e-9:
-        return []
-    T = homogeneous(_z_to(d), (np.asarray(p0) + np.asarray(p1)) / 2.0)
-    return [_Shape("cylinder", (radius, length), T, material)]
-
-
-def _joint_shapes(robot: Robot, i: int, r: float) -> tuple[list[_Shape], list[_Shape]]:
-    """(shapes on the parent link, shapes on the moving link) for joint i."""
-    j = robot.joints[i]
-    on_parent = _segment(np.zeros(3), j.origin[:3, 3], r, "pendant_link")
-    on_motion: list[_Shape] = []
-    rot = _z_to(j.axis)
-    if j.is_revolute:
-        on_motion.append(_Shape("cylinder", (1.6 * r, 4.0 * r), homogeneous(rot), "pendant_joint"))
-    else:
-        lo, hi = (float(v) for v in j.qlim)
-        if math.isfinite(lo) and math.isfinite(hi) and hi > lo:
-            # The guide is fixed to the parent and spans the stroke; the carriage rides on the moving link.
-            origin = j.origin @ _motion(j, j.offset)
-            centre = origin @ homogeneous(rot, j.axis * (lo + hi) / 2.0)
-            on_parent.append(_Shape("box", (1.4 * r, 1.4 * r, hi - lo), centre, "pendant_link"))
-        on_motion.append(_Shape("box", (2.4 * r, 2.4 * r, 2.4 * r), homogeneous(rot), "pendant_joint"))
-    on_motion += _segment(np.zeros(3), j.post[:3, 3], r, "pendant_link")
-    return on_parent, on_motion
-
-
 def robot_to_urdf(robot: Robot, geometry: bool = True) -> str:
     """The robot as URDF text (SI). URDF joint values equal Pendant q; link "link<i>" is Pendant frame i
     (fk_frames(robot, q)[i]), "base_link" the base frame, "tool" the tool frame, "world" the root.
@@ -246,28 +197,23 @@ def robot_to_urdf(robot: Robot, geometry: bool = True) -> str:
     """
     names = _unique_names(robot)
     frame_link = [BASE_LINK] + [f"link{i + 1}" for i in range(len(robot.joints))]
-    size = _robot_size(robot)
-    r = 0.03 * size
-    shapes: dict[str, list[_Shape]] = {name: [] for name in [BASE_LINK, *frame_link, TOOL_LINK]}
+    r = link_radius(robot)
+    # the viewer's primitives, each in its Pendant frame: frame i is URDF link<i>, the last one the tool link
+    shapes: dict[str, list[Shape]] = {name: [] for name in [*frame_link, TOOL_LINK]}
+    if geometry:
+        for sh in robot_shapes(robot):
+            shapes[(*frame_link, TOOL_LINK)[sh.frame]].append(sh)
     links: list[str] = [ROOT_LINK, BASE_LINK]
     moving: set[str] = set()  # the links a joint moves (they get a nominal inertial)
     joints_xml = _Xml([])
-    if geometry:
-        shapes[BASE_LINK].append(_Shape("cylinder", (3.0 * r, r), homogeneous(None, [0, 0, -r / 2]), "pendant_base"))
-
     for i, j in enumerate(robot.joints):
         parent_link = frame_link[j.parent + 1]
         child_link = frame_link[i + 1]
         moving_link = child_link if _is_identity(j.post) else f"{child_link}_motion"
         if moving_link != child_link:
             links.append(moving_link)
-            shapes.setdefault(moving_link, [])
         links.append(child_link)
         moving.add(moving_link)
-        if geometry:
-            on_parent, on_motion = _joint_shapes(robot, i, r)
-            shapes[parent_link] += on_parent
-            shapes[moving_link] += on_motion
         _write_joint(joints_xml, robot, i, names, parent_link, moving_link)
         if moving_link != child_link:
             joints_xml.open(1, "joint", name=f"{names[i]}_post", type="fixed")
@@ -276,9 +222,6 @@ def robot_to_urdf(robot: Robot, geometry: bool = True) -> str:
 
     tip_link = frame_link[robot.tip + 1]
     links.append(TOOL_LINK)
-    if geometry:
-        shapes[tip_link] += _segment(np.zeros(3), robot.tool[:3, 3], 0.6 * r, "pendant_link")
-        shapes[TOOL_LINK].append(_Shape("sphere", (0.9 * r,), np.eye(4), "pendant_tool"))
 
     out = _Xml(['<?xml version="1.0"?>'])
     out.lines.append(
@@ -335,7 +278,11 @@ def _write_link_pair(out: _Xml, parent: str, child: str, T: Array) -> None:
     _write_origin(out, 2, T)
 
 
-def _write_shape(out: _Xml, tag: str, s: _Shape) -> None:
+MATERIAL = {"base": "pendant_base", "joint": "pendant_joint", "slider": "pendant_joint", "link": "pendant_link",
+            "rail": "pendant_link", "tool": "pendant_tool"}
+
+
+def _write_shape(out: _Xml, tag: str, s: Shape) -> None:
     out.open(2, tag)
     _write_origin(out, 3, s.T)
     out.open(3, "geometry")
@@ -347,7 +294,7 @@ def _write_shape(out: _Xml, tag: str, s: _Shape) -> None:
         out.el(4, "sphere", radius=_num(s.size[0]))
     out.close(3, "geometry")
     if tag == "visual":
-        out.el(3, "material", name=s.material)
+        out.el(3, "material", name=MATERIAL[s.role])
     out.close(2, tag)
 
 

@@ -7,11 +7,12 @@ update sends only poses. All poses come from app.kinematics; nothing here comput
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import viser
 
-from app.geometry import link_radius, merged_by_frame, robot_size, robot_visuals, urdf_meshes
+from app.geometry import link_radius, merged_by_frame, primitive_mesh, robot_shapes, robot_size
 from app.kinematics import Robot, convert, fk_frames
 from app.kinematics.transforms import matrix_to_quat
 from app.robotfile.scene import Scene
@@ -31,7 +32,7 @@ JOINT_GREY = (0.25, 0.25, 0.28)
 
 
 def _rgb(c: tuple[float, float, float]) -> tuple[int, int, int]:
-    r, g, b = (int(round(255 * max(0.0, min(1.0, x)))) for x in c)
+    r, g, b = (round(255 * max(0.0, min(1.0, x))) for x in c)
     return (r, g, b)
 
 
@@ -76,6 +77,20 @@ def dh_label(robot: Robot, i: int, tr: Translator) -> str:
     theta = f"q{i + 1}" if var == "θ" else f"{row.theta / A:g}{au}"
     d = f"q{i + 1}" if var == "d" else f"{row.d / L:g} {lu}"
     return f"{row.name}: θ={theta} d={d} a={row.a / L:g} {lu} α={row.alpha / A:g}{au}"
+
+
+def urdf_meshes(robot: Robot, root: str | None) -> list[tuple[int, Any, tuple[float, float, float] | None]]:
+    """(frame index, trimesh in that frame [m], rgb or None) for every <visual> of the URDF the robot came from."""
+    from app.robotfile.urdf import Primitive, urdf_visuals
+
+    assert robot.source is not None
+    out = []
+    for v in urdf_visuals(robot.source, root=root):
+        g = v.geometry
+        mesh = primitive_mesh(g.kind, g.size) if isinstance(g, Primitive) else g.copy()
+        mesh.apply_transform(v.T_frame_visual)
+        out.append((v.frame, mesh, None if v.rgba is None else (v.rgba[0], v.rgba[1], v.rgba[2])))
+    return out
 
 
 class SceneView:
@@ -141,7 +156,7 @@ class SceneView:
                     color=_rgb(rgb or color),
                 )
         else:
-            for (frame, role), mesh in merged_by_frame(robot_visuals(robot)).items():
+            for (frame, role), mesh in merged_by_frame(robot_shapes(robot)).items():
                 api.add_mesh_simple(
                     f"{base}/f{frame}/{role}",
                     vertices=np.asarray(mesh.vertices, dtype=np.float32),

@@ -84,7 +84,7 @@ def slider(client, label: str) -> str:  # type: ignore[no-untyped-def]
     return client.find_gui(label, kind="GuiSliderMessage")
 
 
-# --- the scene follows the script --------------------------------------------------------------------------------------
+# --- the scene follows the script -------------------------------------------------------------------------------------
 def test_show_on_port_0_and_set_q_moves_scene_and_sliders(live: None) -> None:
     robot = scara()
     view = app.show(robot, port=0)
@@ -95,7 +95,7 @@ def test_show_on_port_0_and_set_q_moves_scene_and_sliders(live: None) -> None:
         view.q = q
         T = fk(robot, q)
         assert wait_until(lambda: np.allclose(session.view.tool_pose(0)[0], T[:3, 3], atol=1e-9))
-        p, wxyz = session.view.tool_pose(0)
+        _p, wxyz = session.view.tool_pose(0)
         w_ref = matrix_to_quat(T)
         assert min(np.abs(wxyz - w_ref).max(), np.abs(wxyz + w_ref).max()) < 1e-9
         # the browser received the tool frame's new position and the sliders' new values (file units: deg, mm)
@@ -132,7 +132,7 @@ def test_slider_change_reaches_on_change_but_set_q_does_not(live: None) -> None:
         client.close()
 
 
-# --- animate -------------------------------------------------------------------------------------------------------
+# --- animate ----------------------------------------------------------------------------------------------------------
 def test_animate_20_steps_ends_at_last_row_paced_by_its_duration(live: None) -> None:
     robot = scara()
     view = app.show(robot, port=0)
@@ -182,9 +182,12 @@ def test_animate_without_waiting_loops_until_stopped(live: None) -> None:
     np.testing.assert_allclose(view.q, [0.2, 0.0, 0.0, 0.0])
 
 
-# --- several robots --------------------------------------------------------------------------------------------------
+# --- several robots ---------------------------------------------------------------------------------------------------
 def test_several_robots_with_their_bases(live: None) -> None:
-    legs = [leg("leg1", transl(0, 0, -0.05) @ trotz(math.pi / 2)), leg("leg2", transl(0, -0.2, -0.05) @ trotz(math.pi / 2))]
+    legs = [
+        leg("leg1", transl(0, 0, -0.05) @ trotz(math.pi / 2)),
+        leg("leg2", transl(0, -0.2, -0.05) @ trotz(math.pi / 2)),
+    ]
     view = app.show(legs, port=0, up=(0, 0, -1))
     assert [r.name for r in view.scene.robots] == ["leg1", "leg2"]
     np.testing.assert_allclose(view.scene.up, [0, 0, -1])
@@ -223,7 +226,7 @@ def test_duplicate_robot_names_are_numbered() -> None:
         as_scene([r, "leg.yaml"])
 
 
-# --- bodies, clouds, plots ---------------------------------------------------------------------------------------------
+# --- bodies, clouds, plots --------------------------------------------------------------------------------------------
 def test_box_points_and_plots_reach_the_browser(live: None) -> None:
     view = app.show(scara(), port=0)
     client, session = connect(view.server)
@@ -253,7 +256,7 @@ def test_box_points_and_plots_reach_the_browser(live: None) -> None:
         view.plot_trajectory(t, q)
         assert client.wait_for(lambda: sum(p.get("type") == "GuiUplotMessage" for p in client.gui.values()) == 3)
         # a tab that opens now draws all of it too
-        late, late_session = connect(view.server)
+        late, _late_session = connect(view.server)
         try:
             assert late.wait_for(lambda: any(k.startswith("/pendant/script/points/") for k in late.point_clouds))
             assert late.wait_for(lambda: "/pendant/bodies/1" in late.nodes)
@@ -267,7 +270,7 @@ def test_box_points_and_plots_reach_the_browser(live: None) -> None:
         client.close()
 
 
-# --- GIF, reuse, close -----------------------------------------------------------------------------------------------
+# --- GIF, reuse, close ------------------------------------------------------------------------------------------------
 def test_save_gif_without_a_browser_is_a_clear_error(live: None, tmp_path: Path) -> None:
     view = app.show(scara(), port=0)
     with pytest.raises(RuntimeError, match="needs a browser"):
@@ -293,7 +296,8 @@ def test_show_again_reuses_the_server_and_close_frees_the_port(live: None) -> No
         second.q = [0, 0, 0]
     import socket
 
-    with socket.socket() as s:  # the port is free again
+    with socket.socket() as s:  # nobody listens on the port any more (REUSEADDR: closed connections may linger)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         s.bind(("127.0.0.1", port))
 
 
@@ -316,7 +320,7 @@ def test_server_serves_an_in_memory_scene_beside_files() -> None:
     assert lib.keys() == []
 
 
-# --- headless ----------------------------------------------------------------------------------------------------------
+# --- headless ---------------------------------------------------------------------------------------------------------
 def test_headless_runs_through_without_waiting(headless: None, tmp_path: Path) -> None:
     robot = scara()
     view = app.show(robot)  # headless: a free port, nothing opened
