@@ -206,6 +206,7 @@ class View:
     def __init__(self, server: PendantServer, scene: Scene) -> None:
         from app.ui.panels.script import ScriptOverlay
 
+        assert server.shared_state is not None, "a script's server runs in shared mode"
         self._server = server
         self._state = server.shared_state
         self._scene = scene
@@ -215,7 +216,7 @@ class View:
         self._anim_lock = threading.Lock()
         self._closed = threading.Event()
         self._last_q: tuple[np.ndarray, ...] = ()
-        server.overlay = ScriptOverlay(self._key, scene.name)
+        self._overlay = server.overlay = ScriptOverlay(self._key, scene.name)
         self._listener = self._on_state
         self._state.subscribe(self._listener)
 
@@ -260,8 +261,7 @@ class View:
         self._stop_animation()
         old = self._key
         self._scene, self._key = scene, _scene_key(scene)
-        overlay = self._server.overlay
-        overlay.clear(key=self._key, name=scene.name)
+        self._overlay.clear(key=self._key, name=scene.name)
         self._server.library.put_scene(self._key, scene, _entry_path(scene))
         if old != self._key:
             self._server.library.drop(old)
@@ -431,15 +431,10 @@ class View:
         if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
             raise ValueError(f"animate: dt must be a positive number of seconds, got {dt!r}")
         qs = self._parse_traj(q_traj, units, robot, "animate")
-        mode: LoopMode = {False: "none", True: "loop", "none": "none", "loop": "loop", "pingpong": "pingpong"}.get(
-            loop,  # type: ignore[call-overload]
-            "bad",
-        )
-        if mode not in ("none", "loop", "pingpong"):
-            raise ValueError(f"animate: loop must be False, True or 'pingpong', got {loop!r}")
+        mode = _loop_mode(loop)
         M = next(a.shape[0] for a in qs if a is not None)
         timeline = motion_timeline(dt * np.arange(M), qs, mode)
-        self._server.overlay.set_trails(
+        self._overlay.set_trails(
             {i: fk(self.robots[i], a)[..., :3, 3].reshape(-1, 3) for i, a in enumerate(qs) if a is not None}
             if trail
             else {}
@@ -531,7 +526,7 @@ class View:
         ta = np.asarray(t, dtype=np.float64).reshape(-1)
         if ta.shape[0] < 2 or not np.all(np.isfinite(ta)) or np.any(np.diff(ta) < 0):
             raise ValueError("plot_trajectory: t must be at least 2 finite, non-decreasing times [s]")
-        arrs = []
+        arrs: list[np.ndarray | None] = []
         for nm, a in (("q", q), ("qd", qd), ("qdd", qdd)):
             if a is None:
                 arrs.append(None)
@@ -546,7 +541,7 @@ class View:
         qdda = arrs[2] if arrs[2] is not None else np.gradient(qda, ta, axis=0)
         from app.ui.panels.script import Plot
 
-        self._server.overlay.set_plot(Plot(robot, ta, qa, qda, qdda, title))
+        self._overlay.set_plot(Plot(robot, ta, qa, qda, qdda, title))
 
     def add_points(self, points: Any, colors: object = None, size: float | None = None, name: str | None = None) -> str:
         """Draw a point cloud: points (N, 3) [m, world] (or anything with a .points, e.g. a workspace cloud); colors
@@ -560,9 +555,8 @@ class View:
             raise ValueError(f"add_points: points must be finite (N, 3) positions [m], got shape {P.shape}")
         if size is not None and not (math.isfinite(size) and size > 0):
             raise ValueError(f"add_points: size must be a positive length [m], got {size!r}")
-        overlay = self._server.overlay
-        label = name or f"points{len(overlay.clouds()) + 1}"
-        overlay.set_cloud(label, Cloud(P.astype(np.float32), _point_colors(colors, P.shape[0]), size))
+        label = name or f"points{len(self._overlay.clouds()) + 1}"
+        self._overlay.set_cloud(label, Cloud(P.astype(np.float32), _point_colors(colors, P.shape[0]), size))
         return label
 
     def add_box(
@@ -613,7 +607,7 @@ class View:
     def remove(self, name: str) -> bool:
         """Remove a point cloud or a box by the name add_points / add_box returned; False when there is none."""
         self._check_open()
-        if self._server.overlay.remove_cloud(name):
+        if self._overlay.remove_cloud(name):
             return True
         bodies = tuple(b for b in self._scene.bodies if b.name != name)
         if len(bodies) == len(self._scene.bodies):
@@ -622,7 +616,7 @@ class View:
         return True
 
     def clear_trails(self) -> None:
-        self._server.overlay.set_trails({})
+        self._overlay.set_trails({})
 
     # --- GIF ------------------------------------------------------------------------------------------------------
     def save_gif(
@@ -741,6 +735,17 @@ class View:
         return f"<pendant View {self._scene.name!r} at {state}>"
 
 
+def _loop_mode(loop: object) -> LoopMode:
+    """animate's loop argument -> a playback timeline mode."""
+    if loop is False or loop == "none":
+        return "none"
+    if loop is True or loop == "loop":
+        return "loop"
+    if loop == "pingpong":
+        return "pingpong"
+    raise ValueError(f"animate: loop must be False, True or 'pingpong', got {loop!r}")
+
+
 def _is_list_of_arrays(q: Any) -> bool:
     """True for a list/tuple whose items are sequences or arrays (several robots' q) or None."""
     if isinstance(q, np.ndarray) or not isinstance(q, (list, tuple)) or not q:
@@ -777,7 +782,7 @@ def _in_notebook() -> bool:
         from IPython import get_ipython
     except ImportError:
         return False
-    ip = get_ipython()  # type: ignore[no-untyped-call]
+    ip = get_ipython()
     return ip is not None and "IPKernelApp" in getattr(ip, "config", {})
 
 
@@ -845,7 +850,7 @@ def show(
             try:
                 from IPython.display import IFrame, display
 
-                display(IFrame(view.url, width="100%", height=600))  # type: ignore[no-untyped-call]
+                display(IFrame(view.url, width="100%", height=600))
             except ImportError:
                 pass
         elif open_browser:

@@ -35,6 +35,9 @@ class WireClient:
         self._transfers: dict[str, dict[str, Any]] = {}
         self.nodes: dict[str, dict[str, Any]] = {}  # scene node name -> its creation message (type, owner, props)
         self.errors: list[BaseException] = []
+        # called as on_position(node name, position, arrival time [perf_counter s]) for every SetPositionMessage, in the
+        # client's thread (keep it cheap): load benchmarks time each update with it
+        self.on_position: Callable[[str, tuple[float, ...], float], None] | None = None
         self._cond = threading.Condition()
         self._loop = asyncio.new_event_loop()
         self._ws: Any = None
@@ -151,6 +154,8 @@ class WireClient:
                 if kind == "SetPositionMessage":
                     self.positions[m["name"]] = tuple(m["position"])
                     self.position_times[m["name"]] = now
+                    if self.on_position is not None:
+                        self.on_position(m["name"], self.positions[m["name"]], now)
                 elif kind == "ResetGuiMessage":
                     self.gui.clear()
                 elif kind.startswith("Gui") and "uuid" in m and "props" in m:

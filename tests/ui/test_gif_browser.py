@@ -4,7 +4,6 @@ program from the browser's camera (client.get_render), and the GIF has several d
 from __future__ import annotations
 
 import io
-import os
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -16,46 +15,16 @@ from app.ui.panels.playback import PlaybackPanel
 from app.ui.panels.program import ProgramPanel
 from app.ui.server import PendantServer
 
+from .browser import chromium_page
 from .conftest import ROBOTS, wait_until
-
-CHROMIUM = Path("/usr/bin/chromium")
 
 pytestmark = pytest.mark.browser
 
 
-def _need_chromium() -> None:
-    if CHROMIUM.exists():
-        return
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"{CHROMIUM} is missing; CI installs chromium for the browser tests")
-    pytest.skip(f"{CHROMIUM} not installed")
-
-
 @pytest.fixture
 def browser_page(tmp_path: Path) -> Iterator[object]:
-    _need_chromium()
-    sync_api = pytest.importorskip("playwright.sync_api")
-    with sync_api.sync_playwright() as pw:
-        # Playwright takes the profile folder (--user-data-dir) only through a persistent context.
-        context = pw.chromium.launch_persistent_context(
-            user_data_dir=f"{tmp_path}/ud",
-            executable_path=str(CHROMIUM),
-            args=[
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--disable-quic",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-            ],
-            viewport={"width": 1000, "height": 700},
-        )
-        try:
-            yield context.pages[0] if context.pages else context.new_page()
-        finally:
-            context.close()
+    with chromium_page(tmp_path / "ud", width=1000, height=700) as page:
+        yield page
 
 
 def test_gif_of_a_short_playback(browser_page) -> None:

@@ -21,6 +21,8 @@ from app.script import HEADLESS_ENV, View, as_scene
 from app.ui.library import Library
 from app.ui.panels.playback import FRAME_S
 from app.ui.server import PendantServer
+from app.ui.session import Session
+from app.ui.wsclient import WireClient
 
 from .conftest import ROBOTS, connect, wait_until
 
@@ -80,7 +82,17 @@ def headless(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
     app.script.close_all()
 
 
-def slider(client, label: str) -> str:  # type: ignore[no-untyped-def]
+def tool_position(session: Session, i: int) -> np.ndarray:
+    assert session.view is not None
+    return tool_position(session, i)
+
+
+def state_of(view: View):  # type: ignore[no-untyped-def]
+    assert view.server.shared_state is not None
+    return view.server.shared_state
+
+
+def slider(client: WireClient, label: str) -> str:
     return client.find_gui(label, kind="GuiSliderMessage")
 
 
@@ -94,7 +106,8 @@ def test_show_on_port_0_and_set_q_moves_scene_and_sliders(live: None) -> None:
         q = np.array([math.radians(30), math.radians(-20), math.radians(45), 0.1])
         view.q = q
         T = fk(robot, q)
-        assert wait_until(lambda: np.allclose(session.view.tool_pose(0)[0], T[:3, 3], atol=1e-9))
+        assert wait_until(lambda: np.allclose(tool_position(session, 0), T[:3, 3], atol=1e-9))
+        assert session.view is not None
         _p, wxyz = session.view.tool_pose(0)
         w_ref = matrix_to_quat(T)
         assert min(np.abs(wxyz - w_ref).max(), np.abs(wxyz + w_ref).max()) < 1e-9
@@ -140,7 +153,7 @@ def test_animate_20_steps_ends_at_last_row_paced_by_its_duration(live: None) -> 
     view.clock = clock
     view.sleep = clock.sleep
     frames: list[np.ndarray] = []
-    view.server.shared_state.subscribe(lambda snap: frames.append(snap.q[0].copy()) if snap.origin is view else None)
+    state_of(view).subscribe(lambda snap: frames.append(snap.q[0].copy()) if snap.origin is view else None)
     path = np.linspace([0.0, 0.0, 0.0, 0.0], [1.0, -0.5, 0.8, 0.15], 20)
     start = clock.now
     anim = view.animate(path, dt=0.1)  # 19 intervals: 1.9 s
@@ -196,9 +209,9 @@ def test_several_robots_with_their_bases(live: None) -> None:
         q1, q2 = np.array([0, math.pi / 3, -math.pi / 2.5]), np.array([0, math.pi / 1.8, -math.pi / 2.5])
         view.q = [q1, q2]
         for i, (r, q) in enumerate(zip(legs, (q1, q2), strict=True)):
-            assert wait_until(lambda i=i, r=r, q=q: np.allclose(session.view.tool_pose(i)[0], fk(r, q)[:3, 3]))
+            assert wait_until(lambda i=i, r=r, q=q: np.allclose(tool_position(session, i), fk(r, q)[:3, 3]))
         # the two feet are W = 0.2 m apart along y, as their bases are
-        d = session.view.tool_pose(0)[0] - fk(legs[1], q1)[:3, 3]
+        d = tool_position(session, 0) - fk(legs[1], q1)[:3, 3]
         assert d[1] == pytest.approx(0.2)
         view.set_q(q1, robot=1)  # one robot alone; the other stays
         q_now = view.q
@@ -332,7 +345,7 @@ def test_headless_runs_through_without_waiting(headless: None, tmp_path: Path) -
 
     view.sleep = no_sleep
     frames: list[np.ndarray] = []
-    view.server.shared_state.subscribe(lambda snap: frames.append(snap.q[0].copy()) if snap.origin is view else None)
+    state_of(view).subscribe(lambda snap: frames.append(snap.q[0].copy()) if snap.origin is view else None)
     path = np.linspace([0.0, 0.0, 0.0, 0.0], [1.0, -0.5, 0.8, 0.15], 20)
     anim = view.animate(path, dt=10.0)  # 190 s of animation, at once
     assert anim.done and anim.frames == 20
@@ -345,4 +358,5 @@ def test_headless_runs_through_without_waiting(headless: None, tmp_path: Path) -
     again = app.teach(robot)  # returns at once
     assert time.monotonic() - t0 < 5.0
     assert again is view
+    assert robot.home is not None
     np.testing.assert_allclose(again.q, robot.home)
