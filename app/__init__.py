@@ -1,8 +1,8 @@
 """Pendant: a robot teach pendant in the browser.
 
-The public Python API: load robots and scenes, forward kinematics, Jacobians (later issues add ik, trajectories,
-workspace and show/teach to this namespace). Units are SI throughout: metres and radians.
-show / teach / View drive the browser pendant from a script or a notebook (app/script.py).
+The public Python API: load robots and scenes; forward kinematics, Jacobians and manipulability; inverse kinematics;
+joint and Cartesian trajectories; workspace clouds. Units are SI throughout: metres and radians (see
+docs/python-api.md). show / teach / View drive the browser pendant from a script or a notebook (app/script.py).
 """
 
 from .kinematics import (

@@ -94,7 +94,6 @@ def as_scene(what: object, up: ArrayLike | None = None, name: str | None = None)
             if label in seen:
                 label = f"{label} {k + 1}"
             seen.add(label)
-            assert r.home is not None
             placed.append(SceneRobot(label, r.replace(name=label), r.home))
         scene = Scene(
             name=name or ", ".join(p.name for p in placed),

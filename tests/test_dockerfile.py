@@ -1,6 +1,6 @@
-"""The Dockerfile, read as text (no Docker engine runs on these machines), and its twin .ci/docker-recipe, which runs the
-same install steps in a virtual environment. The checks: a slim base, a non-root user, the port, the healthcheck, the
-command, the baked robots and the data volume, and that the recipe runs the steps the image runs."""
+"""The Dockerfile, read as text (no Docker engine runs on these machines), and its twin .ci/docker-recipe, which runs
+the same install steps in a virtual environment. The checks: a slim base, a non-root user, the port, the healthcheck,
+the command, the baked robots and the data volume, and that the recipe runs the steps the image runs."""
 
 from __future__ import annotations
 
@@ -106,8 +106,11 @@ def test_port_healthcheck_and_command(instructions: list[Instruction]) -> None:
 def test_robots_baked_and_data_volume(instructions: list[Instruction]) -> None:
     copies = [i.args.split() for i in final(instructions, "COPY")]
     assert ["robots", "/opt/pendant/robots"] in copies
-    volumes = [v for i in final(instructions, "VOLUME") for v in (json.loads(i.args) if i.args.startswith("[")
-                                                                   else i.args.split())]
+    volumes = [
+        v
+        for i in final(instructions, "VOLUME")
+        for v in (json.loads(i.args) if i.args.startswith("[") else i.args.split())
+    ]
     assert "/data" in volumes
     env = " ".join(i.args for i in final(instructions, "ENV"))
     robots = re.search(r"PENDANT_ROBOTS=(\S+)", env)
@@ -134,8 +137,9 @@ def test_install_needs_no_compiler_and_leaves_no_build_stage(instructions: list[
     installs = [i for i in instructions if i.keyword == "RUN" and PIP_INSTALL in i.args]
     assert len(installs) == 1 and installs[0].stage < max(stages), "pip install . runs in the build stage"
     assert not any(re.search(r"apt-get install|build-essential|gcc", i.args) for i in instructions)
-    assert any(i.keyword == "COPY" and i.args.startswith("--from=build /opt/pendant/venv") for i in final(
-        instructions, "COPY"))
+    assert any(
+        i.keyword == "COPY" and i.args.startswith("--from=build /opt/pendant/venv") for i in final(instructions, "COPY")
+    )
 
 
 def test_recipe_runs_the_same_steps(instructions: list[Instruction]) -> None:
@@ -159,12 +163,16 @@ def test_recipe_runs_the_same_steps(instructions: list[Instruction]) -> None:
     assert "kill -TERM" in recipe
     run = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
     assert "bash .ci/docker-recipe" in run.splitlines()[-1] or any(
-        shlex.split(line) == ["bash", ".ci/docker-recipe"] for line in run.splitlines())
+        shlex.split(line) == ["bash", ".ci/docker-recipe"] for line in run.splitlines()
+    )
 
 
 def test_dockerignore_keeps_caches_out() -> None:
-    ignored = {line.strip() for line in (ROOT / ".dockerignore").read_text(encoding="utf-8").splitlines()
-               if line.strip() and not line.startswith("#")}
+    ignored = {
+        line.strip()
+        for line in (ROOT / ".dockerignore").read_text(encoding="utf-8").splitlines()
+        if line.strip() and not line.startswith("#")
+    }
     for pattern in (".git", ".venv", "**/__pycache__", "**/*.nbc", "**/*.nbi"):
         assert pattern in ignored
     for needed in ("app", "robots", "pyproject.toml", "README.md"):

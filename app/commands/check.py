@@ -9,11 +9,31 @@ import sys
 def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         name,
-        help="validate robot and scene files",
-        description="Load and validate each file; print one line per file. Exit code 1 if any file is invalid.",
+        help="validate robot, scene, URDF and program files",
+        description="Load and validate each file (robot and scene YAML, URDF, teach programs *.program.yaml, URDF "
+        "sidecars *.pendant.yaml); print one line per file. Exit code 1 if any file is invalid.",
     )
     p.add_argument("files", nargs="+", metavar="FILE", help="robot (.yaml), scene (.yaml) or URDF (.urdf) files")
     p.set_defaults(run=run)
+
+
+def _check_companion(path: str) -> str | None:
+    """Validate a teach program (*.program.yaml, against its robot file) or a URDF sidecar (*.pendant.yaml, against
+    its URDF); the line to print, or None when the file is neither."""
+    name = path.lower()
+    if name.endswith((".program.yaml", ".program.yml")):
+        from app.robotfile.program import load_program
+
+        program, robot = load_program(path)
+        return f"{path}: ok: program {program.name} for {robot.name} ({len(program.moves)} moves)"
+    if name.endswith((".pendant.yaml", ".pendant.yml")):
+        from pathlib import Path
+
+        from app.robotfile.urdf import default_tip
+
+        urdf = Path(path[: -len(".pendant.yaml")] + ".urdf")
+        return f"{path}: ok: URDF sidecar, tool link {default_tip(urdf)}"
+    return None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -22,6 +42,10 @@ def run(args: argparse.Namespace) -> int:
     failed = 0
     for path in args.files:
         try:
+            line = _check_companion(path)
+            if line is not None:
+                print(line)
+                continue
             scene = load_scene(path)
         except (ValueError, OSError) as e:
             print(f"{e}", file=sys.stderr)

@@ -139,7 +139,7 @@ class Robot:
     tool: Array = field(default_factory=lambda: _frozen(np.eye(4)))
     tip: int = -1
     dh: DHTable | None = None
-    home: Array | None = None
+    home: Array = field(default_factory=lambda: _frozen(np.zeros(0)))  # empty: all zeros
     poses: tuple[tuple[str, Array], ...] = ()
     ik_mask: Array | None = None
     v_max: float = 0.25
@@ -162,7 +162,7 @@ class Robot:
         for j in self.joints:
             if j.mimic is not None and not 0 <= j.mimic.joint < n:
                 raise ValueError(f"joint {j.name}: mimics coordinate {j.mimic.joint}, robot has {n}")
-        home = np.zeros(n) if self.home is None else self.home
+        home = np.zeros(n) if np.size(self.home) == 0 else self.home
         object.__setattr__(self, "home", _frozen(home, (n,)))
         object.__setattr__(self, "poses", tuple((str(k), _frozen(v, (n,))) for k, v in self.poses))
         if self.ik_mask is not None:
@@ -235,7 +235,6 @@ class Robot:
     def pose(self, name: str) -> Array:
         """A named configuration (n,): 'home', 'zero' or one from the file's poses."""
         if name == "home":
-            assert self.home is not None
             return self.home
         if name == "zero":
             return _frozen(np.zeros(self.n))

@@ -77,8 +77,7 @@ def draft_from_robot(robot: Robot, units: Units | None = None) -> Draft:
         "tool": _transform(robot.tool, units),
         "joints": joints,
     }
-    if robot.home is not None:
-        draft["home"] = [_num(float(v), s) for v, s in zip(robot.home, scales, strict=True)]
+    draft["home"] = [_num(float(v), s) for v, s in zip(robot.home, scales, strict=True)]
     if robot.description:
         draft["description"] = robot.description
     if robot.poses:

@@ -82,7 +82,6 @@ def robot_to_matlab(robot: Robot) -> str:
         text = _matlab_transform(np.asarray(T), s)
         if text is not None:
             out.append(f"robot.{key} = {text};")
-    assert robot.home is not None
     home = [
         _angle(q) if row.kind == "revolute" else format_number(q, s)
         for q, row in zip(robot.home, robot.dh.rows, strict=True)
@@ -161,7 +160,6 @@ def robot_to_python(robot: Robot) -> str:
         if text is not None:
             kwargs.append(f"{key}={text}")
     out.append(f"robot = DHRobot(links, {', '.join(kwargs)})")
-    assert robot.home is not None
     out.append("q_home = np.array([" + ", ".join(_exact(float(q)) for q in robot.home) + "])  # Pendant's home pose")
     out += [
         "",

@@ -121,7 +121,6 @@ class Scene:
 
 def scene_of_robot(robot: Robot, source: str | None = None) -> Scene:
     """A scene holding one robot at its home pose (what load_scene returns for a plain robot file)."""
-    assert robot.home is not None
     return Scene(
         name=robot.name,
         robots=(SceneRobot(robot.name, robot, robot.home),),
@@ -181,7 +180,6 @@ def _read_robots(v: V, base_dir: Path) -> list[SceneRobot]:
         if "color" in e:
             changes["color"] = read_color(e["color"])
         robot = robot.replace(**changes)
-        assert robot.home is not None
         q = _read_q(e["q"], robot) if "q" in e else robot.home
         out.append(SceneRobot(name, robot, _frozen(q)))
     return out

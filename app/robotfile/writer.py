@@ -176,7 +176,6 @@ def robot_to_yaml(robot: Robot, units: Units | None = None, *, header: str | Non
             out.append(f"{key}: {text}")
     out.append("joints:")
     out += [f.joint(r) for r in rows]
-    assert robot.home is not None
     out.append(f"home: {f.qlist(robot.home, revolute)}")
     if robot.poses:
         out.append("poses:")

@@ -6,6 +6,7 @@ modification time changed; a broken edit keeps the last good model beside the ne
 
 from __future__ import annotations
 
+import os
 import threading
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -78,8 +79,9 @@ class Library:
         return p.parent
 
     def user_dir(self) -> Path | None:
-        """Where a browser's new files (built or imported robots) are saved: the first served directory."""
-        return next((r for r in self.roots if r.is_dir()), None)
+        """Where a browser's new files (built or imported robots) are saved: the first served directory this process
+        may write to (in Docker the baked-in robots are read-only and the /data volume is not)."""
+        return next((r for r in self.roots if r.is_dir() and os.access(r, os.W_OK)), None)
 
     def contains(self, path: Path) -> bool:
         """True when path lies under one of the roots (the only files this server reads)."""

@@ -25,11 +25,12 @@ import sys
 import threading
 import typing
 from collections.abc import Callable
-from typing import Any
+from typing import Any, cast
 
 import websockets
 from viser import _messages
 from viser.infra import _infra
+from viser.infra._messages import Message
 
 MAX_TEXT = 100_000  # characters in a GUI string value (a robot file typed into a text area is a few kB)
 MAX_TUPLE = 16  # elements of a GUI tuple value (vectors, colours, multi-sliders)
@@ -50,12 +51,12 @@ def install() -> None:
     with _lock:
         if _installed:
             return
-        _infra._message_consumer = _guarded_consumer  # type: ignore[assignment]
+        _infra._message_consumer = _guarded_consumer
         _installed = True
 
 
 async def _guarded_consumer(
-    websocket: Any, handle_message: Callable[[_messages.Message], None], message_class: type[_messages.Message]
+    websocket: Any, handle_message: Callable[[Message], None], message_class: type[Message]
 ) -> None:
     """viser's consumer loop, dropping what does not decode or check instead of ending the connection."""
     while True:
@@ -70,13 +71,13 @@ async def _guarded_consumer(
         handle_message(message)
 
 
-def checked(raw: object, message_class: type[_messages.Message] = _messages.Message) -> _messages.Message:
+def checked(raw: object, message_class: type[Message] = _messages.Message) -> Message:
     """The message a frame holds, checked against its annotations; raises (Refused or a decoding error) otherwise."""
     if not isinstance(raw, bytes):
         raise Refused(f"a text frame ({type(raw).__name__}); viser speaks binary msgpack")
     message = message_class.deserialize(raw)
     hints = _hints(type(message))
-    for f in dataclasses.fields(message):
+    for f in dataclasses.fields(cast(Any, message)):
         if f.name in hints:
             _check(getattr(message, f.name), hints[f.name], f"{type(message).__name__}.{f.name}")
     if isinstance(message, _messages.GuiUpdateMessage):
@@ -181,5 +182,6 @@ def _note(e: BaseException) -> None:
         dropped += 1
         n = dropped
     if n <= MAX_NOTES or n % 1000 == 0:
-        print(f"pendant: dropped a malformed browser message ({n} so far): {type(e).__name__}: {e}"[:300],
-              file=sys.stderr)
+        print(
+            f"pendant: dropped a malformed browser message ({n} so far): {type(e).__name__}: {e}"[:300], file=sys.stderr
+        )

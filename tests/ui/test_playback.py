@@ -102,9 +102,9 @@ def test_two_second_program_plays_to_the_end(server: PendantServer) -> None:
     # scrub back from the browser: the robot follows the slider
     client.set_gui(uuid, 0.0)
     assert wait_until(lambda: np.allclose(session.state.snapshot().q[0], q_a, atol=1e-9))
-    client.set_gui(uuid, float("nan"))  # refused: the slider is put back where the playhead is
-    assert client.wait_for(lambda: client.gui[uuid]["value"] == 0.0)
+    client.set_gui(uuid, float("nan"))  # refused: the playhead stays where it is
     assert wait_until(lambda: playback.timeline.value == 0.0)
+    np.testing.assert_allclose(session.state.snapshot().q[0], q_a, atol=1e-9)
     client.set_gui(uuid, 1e9)  # clamped to the end
     assert wait_until(lambda: np.allclose(session.state.snapshot().q[0], q_b, atol=1e-9))
     # plots: q, qd, qdd with the playhead series

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import gc
 import math
+import shutil
 import threading
 import weakref
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import msgspec
@@ -19,12 +21,13 @@ from app.ui import wire_guard
 from app.ui.panels import workspace as ws
 from app.ui.panels.jog import JogPanel
 from app.ui.panels.playback import PlaybackPanel
+from app.ui.panels.program import MAX_UPLOAD_BYTES, ProgramPanel
 from app.ui.panels.teach import TeachPanel
 from app.ui.server import PendantServer
 from app.ui.session import Session
 from app.ui.wsclient import WireClient
 
-from .conftest import connect, wait_until
+from .conftest import ROBOTS, connect, wait_until
 
 
 def our_threads() -> list[str]:
@@ -95,19 +98,67 @@ def test_garbage_never_ends_the_session_or_the_server(server: PendantServer) -> 
         pack({"type": "GuiUpdateMessage", "uuid": step_dd, "updates": {"value": [["nested"]]}}),
         pack({"type": "GuiUpdateMessage", "uuid": name_text, "updates": {"value": "z" * 1_000_000}}),
         pack({"type": "GuiUpdateMessage", "uuid": name_text, "updates": {"value": {"a": [1, 2]}}}),
-        pack({"type": "TransformControlsUpdateMessage", "name": "/pendant/jog/gizmo", "owner": "",
-              "wxyz": (float("nan"), 0.0, 0.0, 0.0), "position": (0.1, float("nan"), 0.2)}),
-        pack({"type": "TransformControlsUpdateMessage", "name": "/pendant/jog/gizmo", "owner": "",
-              "wxyz": "1,0,0,0", "position": {"x": 1}}),
-        pack({"type": "TransformControlsUpdateMessage", "name": "/pendant/jog/gizmo", "owner": "",
-              "wxyz": (1.0, 0.0), "position": (0.0, 0.0, 0.0, 0.0, 0.0)}),
-        pack({"type": "ViewerCameraMessage", "wxyz": (float("nan"),) * 4, "position": (0, 0, 0), "fov": "wide",
-              "near": 0.01, "far": 100.0, "image_height": 480, "image_width": 640, "look_at": (0, 0, 0),
-              "up_direction": (0, 0, 1)}),
-        pack({"type": "FileTransferStartUpload", "source_component_uuid": j1, "transfer_uuid": "t",
-              "filename": "../../x", "mime_type": "text/plain", "part_count": "many", "size_bytes": -5}),
-        pack({"type": "FileTransferPart", "source_component_uuid": None, "transfer_uuid": "nope", "part_index": 0,
-              "content": b"abc"}),
+        pack(
+            {
+                "type": "TransformControlsUpdateMessage",
+                "name": "/pendant/jog/gizmo",
+                "owner": "",
+                "wxyz": (float("nan"), 0.0, 0.0, 0.0),
+                "position": (0.1, float("nan"), 0.2),
+            }
+        ),
+        pack(
+            {
+                "type": "TransformControlsUpdateMessage",
+                "name": "/pendant/jog/gizmo",
+                "owner": "",
+                "wxyz": "1,0,0,0",
+                "position": {"x": 1},
+            }
+        ),
+        pack(
+            {
+                "type": "TransformControlsUpdateMessage",
+                "name": "/pendant/jog/gizmo",
+                "owner": "",
+                "wxyz": (1.0, 0.0),
+                "position": (0.0, 0.0, 0.0, 0.0, 0.0),
+            }
+        ),
+        pack(
+            {
+                "type": "ViewerCameraMessage",
+                "wxyz": (float("nan"),) * 4,
+                "position": (0, 0, 0),
+                "fov": "wide",
+                "near": 0.01,
+                "far": 100.0,
+                "image_height": 480,
+                "image_width": 640,
+                "look_at": (0, 0, 0),
+                "up_direction": (0, 0, 1),
+            }
+        ),
+        pack(
+            {
+                "type": "FileTransferStartUpload",
+                "source_component_uuid": j1,
+                "transfer_uuid": "t",
+                "filename": "../../x",
+                "mime_type": "text/plain",
+                "part_count": "many",
+                "size_bytes": -5,
+            }
+        ),
+        pack(
+            {
+                "type": "FileTransferPart",
+                "source_component_uuid": None,
+                "transfer_uuid": "nope",
+                "part_index": 0,
+                "content": b"abc",
+            }
+        ),
         pack({"type": "GuiButtonHoldMessage", "uuid": j1, "frequency": float("nan")}),
         pack({"type": "ShareUrlRequest"}),  # the public tunnel stays off
     ]
@@ -132,19 +183,37 @@ def test_garbage_never_ends_the_session_or_the_server(server: PendantServer) -> 
 
 def test_checked_keeps_good_messages() -> None:
     """The guard passes what a real browser sends, as viser would decode it."""
-    m = wire_guard.checked(pack({"type": "GuiUpdateMessage", "uuid": "u", "updates": {"value": 12}}))
+    m: Any = wire_guard.checked(pack({"type": "GuiUpdateMessage", "uuid": "u", "updates": {"value": 12}}))
     assert m.updates == {"value": 12}
     m = wire_guard.checked(pack({"type": "GuiUpdateMessage", "uuid": "u", "updates": {"value": [1, 2.5, 3]}}))
     assert m.updates == {"value": [1, 2.5, 3]}
-    m = wire_guard.checked(pack({"type": "TransformControlsUpdateMessage", "name": "/g", "owner": "",
-                                 "wxyz": [1, 0, 0, 0], "position": [0.5, 0, 1]}))
+    m = wire_guard.checked(
+        pack(
+            {
+                "type": "TransformControlsUpdateMessage",
+                "name": "/g",
+                "owner": "",
+                "wxyz": [1, 0, 0, 0],
+                "position": [0.5, 0, 1],
+            }
+        )
+    )
     assert tuple(m.position) == (0.5, 0, 1)
     with pytest.raises(wire_guard.Refused):
-        wire_guard.checked(pack({"type": "TransformControlsUpdateMessage", "name": "/g", "owner": "",
-                                 "wxyz": [1, 0, 0, 0], "position": [0.5, float("-inf"), 1]}))
+        wire_guard.checked(
+            pack(
+                {
+                    "type": "TransformControlsUpdateMessage",
+                    "name": "/g",
+                    "owner": "",
+                    "wxyz": [1, 0, 0, 0],
+                    "position": [0.5, float("-inf"), 1],
+                }
+            )
+        )
 
 
-# --- a tab that leaves mid-work ----------------------------------------------------------------------------------------
+# --- a tab that leaves mid-work ---------------------------------------------------------------------------------------
 class FakeClock:
     def __init__(self) -> None:
         self.now = 1000.0
@@ -193,7 +262,7 @@ def referrers(ref: weakref.ref[Session]) -> str:
 def test_leaving_mid_playback(server: PendantServer) -> None:
     client, session = connect(server)
     playback = session.panel(PlaybackPanel)
-    playback.clock = FakeClock()  # type: ignore[assignment]  # the playhead stands still: it plays until we leave
+    playback.clock = FakeClock()  # the playhead stands still: it plays until we leave
     playback.play()
     assert playback._worker is not None and playback._worker.is_alive()
     assert any(n.startswith("pendant-playback-") for n in our_threads())
@@ -202,8 +271,8 @@ def test_leaving_mid_playback(server: PendantServer) -> None:
     leave_and_check(server, client, cid, ref)
 
 
-def test_leaving_mid_workspace(server: PendantServer, held_workspace: threading.Event) -> None:
-    client, session = connect(server)
+def start_held_job(client: WireClient, session: Session) -> ws.Job:
+    """Press Compute for 1M samples; returns the job once it holds after its first chunk."""
     panel = session.panel(ws.WorkspacePanel)
     store = panel.store
     assert store is not None
@@ -211,11 +280,16 @@ def test_leaving_mid_workspace(server: PendantServer, held_workspace: threading.
     assert wait_until(lambda: store.settings.samples == "1M")
     client.click(panel.compute._impl.uuid)
     assert wait_until(lambda: store.job is not None and store.job.progress > 0)
+    assert store.job is not None
+    return store.job
+
+
+def test_leaving_mid_workspace(server: PendantServer, held_workspace: threading.Event) -> None:
+    client, session = connect(server)
+    job = start_held_job(client, session)
     assert any(n.startswith("pendant-workspace-") for n in our_threads())
-    job = store.job
-    cid = session.client.client_id
-    ref = weakref.ref(session)
-    del panel, store, session
+    cid, ref = session.client.client_id, weakref.ref(session)
+    del session
     client.close()
     assert wait_until(lambda: server.session(cid) is None)
     assert job.abandoned
@@ -233,3 +307,66 @@ def test_leaving_mid_gif(server: PendantServer) -> None:
     cid, ref = session.client.client_id, weakref.ref(session)
     del playback, th, session
     leave_and_check(server, client, cid, ref)
+
+
+# --- uploads: names from the browser never pick the path --------------------------------------------------------------
+def test_uploaded_names_never_leave_the_robot_folder(tmp_path: Path) -> None:
+    served = tmp_path / "served" / "robots"
+    served.mkdir(parents=True)
+    for name in ("scara.yaml", "scara_seed.program.yaml"):
+        shutil.copy(ROBOTS / name, served / name)
+    server = PendantServer([served], port=0, watch=False, default="scara.yaml")
+    try:
+        client, session = connect(server)
+        program = session.panel(ProgramPanel)
+        text = (ROBOTS / "scara_seed.program.yaml").read_text(encoding="utf-8")
+        data = text.replace("program: seed move", "program: ../../x").encode()
+        uuid = program.upload._impl.uuid
+        client.send(
+            {
+                "type": "FileTransferStartUpload",
+                "source_component_uuid": uuid,
+                "transfer_uuid": "u1",
+                "filename": "../../evil.program.yaml",
+                "mime_type": "text/plain",
+                "part_count": 1,
+                "size_bytes": len(data),
+            }
+        )
+        client.send(
+            {
+                "type": "FileTransferPart",
+                "source_component_uuid": uuid,
+                "transfer_uuid": "u1",
+                "part_index": 0,
+                "content": data,
+            }
+        )
+        assert wait_until(lambda: program.doc.name == "../../x")
+        assert "evil.program.yaml" in program.status.content and "../" not in program.status.content
+        # the upload wrote nothing; Save writes under the robot's folder with a sanitised name
+        assert sorted(p.name for p in served.iterdir()) == ["scara.yaml", "scara_seed.program.yaml"]
+        path = program.save()
+        assert path is not None and path.parent == served and path.name == "x.program.yaml"
+        for name in ("../../x", "../../../etc/passwd", "/tmp/abs", "..\\..\\win", "x/../../y"):
+            p = program.save(name)
+            assert p is not None and p.parent == served, name
+        outside = [p for p in tmp_path.rglob("*") if p.is_file() and served not in p.parents]
+        assert outside == []
+        # the announced size is refused before a byte is kept (1 MB cap)
+        client.send(
+            {
+                "type": "FileTransferStartUpload",
+                "source_component_uuid": uuid,
+                "transfer_uuid": "u2",
+                "filename": "big.program.yaml",
+                "mime_type": "text/plain",
+                "part_count": 2,
+                "size_bytes": MAX_UPLOAD_BYTES + 1,
+            }
+        )
+        assert wait_until(lambda: "1000 kB" in program.status.content)
+        assert "u2" not in session.client.gui._current_file_upload_states
+        client.close()
+    finally:
+        server.stop()

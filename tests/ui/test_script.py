@@ -22,6 +22,7 @@ from app.ui.library import Library
 from app.ui.panels.playback import FRAME_S
 from app.ui.server import PendantServer
 from app.ui.session import Session
+from app.ui.state import RobotState
 from app.ui.wsclient import WireClient
 
 from .conftest import ROBOTS, connect, wait_until
@@ -84,10 +85,10 @@ def headless(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
 
 def tool_position(session: Session, i: int) -> np.ndarray:
     assert session.view is not None
-    return tool_position(session, i)
+    return session.view.tool_pose(i)[0]
 
 
-def state_of(view: View):  # type: ignore[no-untyped-def]
+def state_of(view: View) -> RobotState:
     assert view.server.shared_state is not None
     return view.server.shared_state
 
@@ -358,5 +359,4 @@ def test_headless_runs_through_without_waiting(headless: None, tmp_path: Path) -
     again = app.teach(robot)  # returns at once
     assert time.monotonic() - t0 < 5.0
     assert again is view
-    assert robot.home is not None
     np.testing.assert_allclose(again.q, robot.home)

@@ -165,6 +165,7 @@ MESSAGES: dict[str, str] = {
     "program.save_failed": "Not saved: {reason}",
     "program.saved": "Saved {file}.",
     "program.too_large": "Upload refused: a program file may be at most {kb} kB.",
+    "program.too_many": "A program holds at most {limit} waypoints and {limit} moves.",
     "program.uploaded": "Read {file}; press Save to keep it next to the robot file.",
     "playback.title": "Playback",
     "playback.source": "Play",

@@ -165,6 +165,7 @@ MESSAGES: dict[str, str] = {
     "program.save_failed": "未保存：{reason}",
     "program.saved": "已保存 {file}。",
     "program.too_large": "拒绝上传：程序文件最大 {kb} kB。",
+    "program.too_many": "一个程序最多 {limit} 个路点和 {limit} 个动作。",
     "program.uploaded": "已读取 {file}；按“保存”把它存到机器人文件旁边。",
     "playback.title": "回放",
     "playback.source": "播放内容",

@@ -22,6 +22,8 @@ from viser import _messages
 from app.kinematics import Robot
 from app.robotfile.errors import RobotFileError
 from app.robotfile.program import (
+    MAX_MOVES,
+    MAX_WAYPOINTS,
     MOVE_KINDS,
     PROFILES,
     SUFFIX,
@@ -279,6 +281,9 @@ class ProgramPanel(Panel):
         q = np.array(self.session.state.snapshot().q[ROBOT])
         raw = name if name is not None else str(self.wp_name.value or "")
         with self.doc.lock:
+            if len(self.doc.waypoints) >= MAX_WAYPOINTS:  # a browser clicking Record forever must not grow memory
+                self._say("program.too_many", limit=MAX_WAYPOINTS)
+                return None
             names = {w.name for w in self.doc.waypoints}
             if raw.strip():
                 try:
@@ -365,6 +370,9 @@ class ProgramPanel(Panel):
     ) -> bool:
         """Append a move (exactly one of duration [s] or speed_pct [%])."""
         with self.doc.lock:
+            if len(self.doc.moves) >= MAX_MOVES:
+                self._say("program.too_many", limit=MAX_MOVES)
+                return False
             if to not in {w.name for w in self.doc.waypoints}:
                 self._say("program.no_waypoint")
                 return False
