@@ -174,7 +174,8 @@ def merged_by_frame(shapes: list[Shape]) -> dict[tuple[int, Role], trimesh.Trime
     groups: dict[tuple[int, Role], list[trimesh.Trimesh]] = {}
     for sh in shapes:
         groups.setdefault((sh.frame, sh.role), []).append(shape_mesh(sh))
-    return {k: trimesh.util.concatenate(ms) for k, ms in groups.items()}
+    # concatenating meshes gives a mesh (trimesh types it as its general Geometry)
+    return {k: trimesh.util.concatenate(ms) for k, ms in groups.items()}  # type: ignore[misc]
 
 
 def camera_for(points: np.ndarray, up: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:

@@ -40,11 +40,9 @@ def shoot(key: str, out: Path, setup=None, lang: str = "en") -> None:  # type: i
             session = next(iter(server.sessions.values()))
             if setup is not None:
                 setup(session)
+            # viser warns about software WebGL (headless Chromium has no GPU): not part of Pendant's GUI
+            page.add_style_tag(content="#webgl-software-rendering { display: none !important; }")
             page.wait_for_timeout(4000)
-            close = page.locator(".mantine-Notification-closeButton")  # viser's "software WebGL" notice, if shown
-            if close.count():
-                close.first.click()
-                page.wait_for_timeout(500)
             page.screenshot(path=str(out))
             ctx.close()
     finally:

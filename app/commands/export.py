@@ -8,7 +8,7 @@ import sys
 from . import add_robot_options
 
 
-def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
     p = sub.add_parser(
         name,
         help="export a robot as URDF, MATLAB (Robotics Toolbox 10) or Python (robotics-toolbox-python) code",

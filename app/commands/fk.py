@@ -11,7 +11,7 @@ import numpy as np
 from . import add_robot_options, pick_robot
 
 
-def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
     p = sub.add_parser(
         name,
         help="print the tool pose for joint values",
@@ -25,7 +25,7 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ign
     p.set_defaults(run=run)
 
 
-def pose_json(robot, T: np.ndarray) -> dict:  # type: ignore[no-untyped-def]
+def pose_json(robot, T: np.ndarray) -> dict:
     """A pose as the CLI prints it: T in metres, xyz in file length units, rpy in file angle units, quaternion."""
     from app.kinematics.transforms import matrix_to_quat, matrix_to_rpy
 

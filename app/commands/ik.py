@@ -12,7 +12,7 @@ from . import add_robot_options, pick_robot
 from .fk import pose_json
 
 
-def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
     p = sub.add_parser(
         name,
         help="solve joint values for a tool pose",
@@ -33,7 +33,7 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:  # type: ign
 
 def run(args: argparse.Namespace) -> int:
     from app.kinematics import fk
-    from app.kinematics.ik import ik, ik_solutions
+    from app.kinematics.ik import IKResult, ik, ik_solutions
     from app.kinematics.transforms import pose_to_matrix
 
     try:
@@ -55,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
         mask = robot.task_mask
         T = pose_to_matrix(xyz, np.array(args.rpy) * A)
     res = ik(robot, T, q0=q0, mask=mask, tol=args.tol)
+    assert isinstance(res, IKResult)  # one target, one result
     out: dict = {
         "robot": robot.name,
         "success": res.success,

@@ -39,7 +39,7 @@ def dh_joint(row: DHRow, convention: str, parent: int) -> Joint:
         origin=origin,
         post=post,
         offset=row.offset,
-        qlim=row.qlim,
+        qlim=np.asarray(row.qlim, dtype=np.float64),
         parent=parent,
         qd_max=row.qd_max,
         continuous=row.continuous,

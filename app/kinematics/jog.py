@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 
 from .chain import Array, Robot
 from .fk import fk
-from .ik import ik
+from .ik import IKResult, ik
 from .jacobian import manipulability
 
 Frame = Literal["world", "base", "tool"]
@@ -111,8 +111,10 @@ def follow(robot: Robot, T_target: ArrayLike, q: ArrayLike, mask: ArrayLike | No
     """
     q = np.asarray(q, dtype=np.float64)
     res = ik(robot, T_target, q0=q, mask=mask, tol=tol, restarts=0)
+    assert isinstance(res, IKResult)  # one target, one result
     q_new = res.q if robot.within_limits(res.q) else q
-    return JogResult(q_new, res.success, "" if res.success else "unreachable", res.reason, manipulability_ratio(robot, q_new))
+    code = "" if res.success else "unreachable"
+    return JogResult(q_new, bool(res.success), code, res.reason, manipulability_ratio(robot, q_new))
 
 
 def cartesian_step(
@@ -125,6 +127,7 @@ def cartesian_step(
     if not movable(robot, q, frame, axis, mask):
         return JogResult(q, False, "not_movable", f"{axis} cannot be jogged: this robot does not control that direction", before)
     res = ik(robot, jog_target(robot, q, frame, axis, amount), q0=q, mask=mask, restarts=0)
+    assert isinstance(res, IKResult)
     if not res.success:
         return JogResult(q, False, "unreachable", res.reason, before)
     after = manipulability_ratio(robot, res.q)

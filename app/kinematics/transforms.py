@@ -61,7 +61,10 @@ def homogeneous(R: ArrayLike | None = None, p: ArrayLike | None = None) -> Array
 
 def transl(x: ArrayLike, y: ArrayLike | None = None, z: ArrayLike | None = None) -> Array:
     """Pure translation: transl(x, y, z) or transl(p) with p (3,)/(N, 3) [m] -> (4, 4)/(N, 4, 4)."""
-    p = np.asarray(x, dtype=np.float64) if y is None else np.stack(np.broadcast_arrays(x, y, z), axis=-1)
+    if y is None or z is None:
+        p = np.asarray(x, dtype=np.float64)
+    else:
+        p = np.stack(np.broadcast_arrays(x, y, z), axis=-1)
     return homogeneous(None, p)
 
 

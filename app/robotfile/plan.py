@@ -210,12 +210,12 @@ def _sample_move(
         if T <= 0:
             return np.zeros(1), q0[None].copy(), np.zeros((1, n)), np.zeros((1, n))
         t = _times(T, rate, steps)
-        fn: Callable[[Array, Array, Array], tuple[Array, Array, Array]] = {
+        profiles: dict[str, Callable[..., tuple[Array, Array, Array]]] = {
             "quintic": jtraj,
             "trapezoidal": trapezoidal,
             "linear": linear,
-        }[move.profile]
-        q, qd, qdd = fn(q0, q1, t)
+        }
+        q, qd, qdd = profiles[move.profile](q0, q1, t)
         return t, q, qd, qdd
     # MoveL
     T0, T1 = fk(robot, q0), fk(robot, q1)
