@@ -12,6 +12,7 @@ import app.robotfile.matlab
 import app.robotfile.program
 import app.robotfile.urdf  # noqa: F401  (these register their error codes)
 from app.robotfile import errors
+from app.robotfile.program import load_program
 from app.ui.i18n import LANGUAGES, Translator, t, translate_error
 from app.ui.locale import en, zh, zh_errors
 from app.ui.panels.picker import PickerPanel
@@ -95,7 +96,9 @@ def test_chinese_gui_has_no_english_strings(key: str) -> None:
         allowed |= {w.lower() for sr in robots for w in re.findall(r"[A-Za-z]+", sr.name + " " + sr.robot.name)}
         # user data (file names, robot, joint, pose and waypoint names) and the technical words the Chinese
         # catalogue keeps on purpose (YAML keys such as offset, qlim, home; names such as Craig, Viridis)
-        user = " ".join([*s.library.keys(), *(n for sr in robots for n, _ in sr.robot.poses), "seed_start seed_end"])
+        programs = [load_program(p)[0] for p in ROBOTS.glob("*.program.yaml")]
+        user = " ".join([*s.library.keys(), *(n for sr in robots for n, _ in sr.robot.poses),
+                         *(p.name for p in programs), *(w.name for p in programs for w in p.waypoints)])
         allowed |= {w.lower() for w in re.findall(r"[A-Za-z]+", user)} | {"english", "program"}
         allowed |= {w.lower() for v in [*zh.MESSAGES.values(), *zh_errors.ERRORS.values()]
                     for w in re.findall(r"[A-Za-z]+", v)}
