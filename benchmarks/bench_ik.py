@@ -3,8 +3,10 @@
 For each robot, N random reachable targets T = fk(q_true) with q_true uniform inside the joint limits:
 - cold: ik(robot, T) with q0=None, one call per target;
 - warm: q0 = q_true + noise (0.05 rad on revolute joints, 0.005 m on prismatic ones), moved into the limits;
+- solved: ik on a target its q0 already meets (0 iterations): the per-call overhead around the compiled kernel, µs;
 - batch: ik(robot, T_all) on the (N, 4, 4) stack, cold and warm (median of three runs); '1 thr/s' is the cold batch
-  on one numba thread (what one core gives; the other may be busy on a shared machine).
+  on one numba thread (what one core gives; the other may be busy on a shared machine);
+- path: cartesian_path over 100 samples of a 5 cm straight line from a reachable pose, ms (best of 20).
 Success is re-verified here, independently of the solver: fk at the returned q, the masked position / rotation error
 <= tol and the joints inside their limits. Times by time.perf_counter after a warm-up (compilation) call.
 
@@ -16,6 +18,7 @@ Robots come from robots/<name>.yaml.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -28,6 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 from app.kinematics import Robot, fk  # noqa: E402
 from app.kinematics.ik import BatchIKResult, IKResult, ik, ik_batch  # noqa: E402
+from app.kinematics.trajectory import cartesian_path, ctraj  # noqa: E402
 from app.kinematics.transforms import rotation_log  # noqa: E402
 from app.robotfile import load_robot  # noqa: E402
 
@@ -84,6 +88,36 @@ def batch(robot: Robot, T: np.ndarray, Q0: np.ndarray | None, tol: float, repeat
     return float(np.median(times)), res
 
 
+def solved_us(robot: Robot, T: np.ndarray, q: np.ndarray, tol: float, k: int = 200) -> float:
+    """Median µs of ik on targets whose q0 is already the answer."""
+    times = np.empty(k)
+    for i in range(k):
+        j = i % len(T)
+        t0 = time.perf_counter()
+        ik(robot, T[j], q0=q[j], tol=tol)
+        times[i] = time.perf_counter() - t0
+    return float(np.median(times)) * 1e6
+
+
+def path_ms(robot: Robot, T: np.ndarray, q: np.ndarray, tol: float) -> tuple[float, bool]:
+    """(best ms of cartesian_path over 100 samples of a 5 cm line, whether it succeeded): the first target whose line
+    solves, else the last one tried."""
+    ok = False
+    for j in range(min(len(T), 10)):
+        T1 = T[j].copy()
+        T1[:3, 3] += (0.03, 0.03, -0.028)
+        P = ctraj(T[j], T1, 100)
+        ok = cartesian_path(robot, P, q[j], tol=tol).success
+        if ok:
+            break
+    best = np.inf
+    for _ in range(20):
+        t0 = time.perf_counter()
+        cartesian_path(robot, P, q[j], tol=tol)
+        best = min(best, time.perf_counter() - t0)
+    return best * 1e3, ok
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-n", type=int, default=1000, help="targets per robot")
@@ -92,10 +126,12 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     N, tol = args.n, args.tol
-    print(f"{N} random reachable targets per robot, tol {tol:g} (verified); times in ms")
+    print(f"{N} random reachable targets per robot, tol {tol:g} (verified); times in ms; load {os.getloadavg()[0]:.2f}")
+    print("('!' after a path time: no 5 cm line from the first 10 targets solved; the time is of a path that stops)")
     head = (
         f"{'robot':<18}{'mask':<8}{'cold ok':>9}{'warm ok':>9}{'cold med':>10}{'cold p95':>10}"
-        f"{'warm med':>10}{'warm p95':>10}{'batch/s':>10}{'1 thr/s':>10}{'warm b/s':>10}{'false ok':>9}"
+        f"{'warm med':>10}{'warm p95':>10}{'solved µs':>10}{'batch/s':>10}{'1 thr/s':>10}{'warm b/s':>10}"
+        f"{'path ms':>9}{'false ok':>9}"
     )
     print(head)
     for name in args.robots:
@@ -109,6 +145,8 @@ def main() -> None:
         ik_batch(robot, T[:4])
         tc, qc, cc = single(robot, T, None, tol)
         tw, qw, cw = single(robot, T, Q0, tol)
+        t_solved = solved_us(robot, T, q_true, tol)
+        t_path, path_ok = path_ms(robot, T, q_true, tol)
         vc, vw = verified(robot, qc, T, tol), verified(robot, qw, T, tol)
         tb, b = batch(robot, T, None, tol)
         tbw, bw = batch(robot, T, Q0, tol)
@@ -124,8 +162,9 @@ def main() -> None:
         print(
             f"{robot.name[:17]:<18}{mask:<8}{100 * vc.mean():>8.1f}%{100 * vw.mean():>8.1f}%"
             f"{1e3 * np.median(tc):>10.3f}{1e3 * np.percentile(tc, 95):>10.3f}"
-            f"{1e3 * np.median(tw):>10.3f}{1e3 * np.percentile(tw, 95):>10.3f}"
-            f"{vb.sum() / tb:>10.0f}{vb1.sum() / tb1:>10.0f}{vbw.sum() / tbw:>10.0f}{false_ok:>9d}"
+            f"{1e3 * np.median(tw):>10.3f}{1e3 * np.percentile(tw, 95):>10.3f}{t_solved:>10.1f}"
+            f"{vb.sum() / tb:>10.0f}{vb1.sum() / tb1:>10.0f}{vbw.sum() / tbw:>10.0f}"
+            f"{t_path:>8.2f}{'' if path_ok else '!':1}{false_ok:>9d}"
         )
 
 

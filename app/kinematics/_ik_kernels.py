@@ -8,8 +8,9 @@ Per coordinate limits `L` (n, 4):
     L[j, 2]            mode: 0 clamp into [lo, hi], 1 wrap by 2π into [lo, hi] (a revolute joint whose range covers a
                        full turn), 2 free (continuous, no limits)
     L[j, 3]            1.0 for a revolute coordinate (the only ones a 2π representative is chosen for)
-Solve parameters `S` (NS + 6 + 2n,): S[0:NS] = tol, max_iter, restarts, seed, then the six mask weights, then the start
-q (n,) of the first attempt and the reference q (n,) that revolute results are moved nearest to (modulo 2π).
+Solve parameters `S` (NS + 6,): S[0:NS] = tol, max_iter, restarts, seed, then the six mask weights; the start q (n,)
+of the first attempt and the reference q (n,) that revolute results are moved nearest to (modulo 2π) are separate
+arguments, so S is built once per robot, mask and settings (ik.py caches it) and never copied.
 Output `out` (n + NI,): the solution q (n,) then INFO: position error [m], rotation error [rad], iterations (all
 attempts), restarts used, success (1.0 / 0.0).
 """
@@ -19,12 +20,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ._kernels import _fk_into, _jacobian_into
 
 NS = 4  # scalar parameters at the front of S
 NI = 5  # info entries after q in out
+BAD_TARGET = 1  # solve's return codes
+BAD_Q0 = 2
 
 # Dimensionless LM damping μ: the damping added to JᵀWJ is μ · mean(diag JᵀWJ).
 _MU0 = 1e-2  # first step of an attempt: close to Gauss–Newton, but safe at a singular start
@@ -344,15 +347,15 @@ def _nearest_turn(q, ref, L):  # pragma: no cover - compiled
         q[j] = best
 
 
-@njit(cache=True)
-def _solve_core(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
-    """Solve one target Tt (4, 4) with the parameters S (see the module docstring) into out (n + NI,)."""
+@njit(cache=True, nogil=True)
+def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover - compiled
+    """Solve one target Tt (4, 4) with the parameters S (see the module docstring) from q_start (n,), revolute results
+    moved nearest q_ref (n,), into out (n + NI,)."""
     n = L.shape[0]
     tol = S[0]
     max_iter = int(S[1])
     restarts = int(S[2])
     w = S[NS : NS + 6]
-    ref = S[NS + 6 + n : NS + 6 + 2 * n]
     state = np.empty(1, dtype=np.uint64)
     state[0] = np.uint64(int(S[3]))
     q = np.empty(n)
@@ -363,7 +366,7 @@ def _solve_core(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
     fixed = np.zeros(n, dtype=np.bool_)
     res = np.empty(3)
     for j in range(n):
-        q[j] = S[NS + 6 + j]
+        q[j] = q_start[j]
     _project(q, L)
     best_cost = np.inf
     total = 0
@@ -386,11 +389,11 @@ def _solve_core(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
                 best[j] = q[j]
         if ok:
             break
-    _nearest_turn(best, ref, L)
+    _nearest_turn(best, q_ref, L)
     # Verify at the returned q: the residual recomputed from scratch and the limits checked inclusively.
-    T, _, J, _, axes, orig, _, _ = Wm
+    T = Wm[0]
     e = Wv[5, :6]
-    _jacobian_into(P, path, BT, best, T, axes, orig, J)
+    _fk_into(P, path, BT, best, T)  # the same operations as the pose part of _jacobian_into
     _log_err(Tt, T, e)
     pe, re, _ = _norms(e, w)
     inside = True
@@ -406,20 +409,67 @@ def _solve_core(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
     out[n + 4] = 1.0 if (pe <= tol and re <= tol and inside) else 0.0
 
 
-@njit(cache=True)
-def solve(P, path, BT, L, Tt, S, out):  # pragma: no cover - compiled
-    """One target: Tt (4, 4), S (NS + 6 + 2n,), out (n + NI,)."""
-    _solve_core(P, path, BT, L, Tt, S, out)
+@njit(cache=True, inline="always")
+def _finite_target(T, q):  # pragma: no cover - compiled
+    """0 when T (4, 4) and q (n,) are finite, else BAD_TARGET or BAD_Q0 (the first that is not)."""
+    for r in range(4):
+        for c in range(4):
+            if not math.isfinite(T[r, c]):
+                return BAD_TARGET
+    for j in range(q.shape[0]):
+        if not math.isfinite(q[j]):
+            return BAD_Q0
+    return 0
 
 
-@njit(cache=True, parallel=True)
-def solve_batch(P, path, BT, L, Tts, S, starts, out):  # pragma: no cover - compiled
-    """Targets Tts (N, 4, 4), each solved exactly as `solve` would with S whose start and reference q are row i of
-    starts (N, 2n); out (N, n + NI). Targets run in parallel (prange)."""
-    N = Tts.shape[0]
+@njit(cache=True, nogil=True)
+def solve(P, path, BT, L, Tt, S, q0, out):  # pragma: no cover - compiled
+    """One target: Tt (4, 4), S (NS + 6,), q0 (n,) the start and the reference, out (n + NI,).
+
+    Returns 0, or BAD_TARGET / BAD_Q0 (nothing solved) when Tt / q0 has a non-finite entry: checking here costs
+    nothing, where numpy's isfinite reductions cost microseconds a call (ik raises the error).
+    """
+    bad = _finite_target(Tt, q0)
+    if bad == 0:
+        _solve_core(P, path, BT, L, Tt, S, q0, q0, out)
+    return bad
+
+
+@njit(cache=True, nogil=True)
+def solve_range(P, path, BT, L, Tts, S, starts, out, lo, hi):  # pragma: no cover - compiled
+    """Targets lo <= i < hi of Tts (N, 4, 4), each solved exactly as `solve` would from starts[i, :n] with revolute
+    results nearest starts[i, n:] (starts (N, 2n)); out (N, n + NI). Releases the GIL, so ik.py can run several
+    ranges at once on threads of its own (a dynamic schedule, see ik._run_batch)."""
     n = L.shape[0]
-    for i in prange(N):
-        Si = S.copy()
-        for j in range(2 * n):
-            Si[NS + 6 + j] = starts[i, j]
-        _solve_core(P, path, BT, L, Tts[i], Si, out[i])
+    for i in range(lo, hi):
+        _solve_core(P, path, BT, L, Tts[i], S, starts[i, :n], starts[i, n:], out[i])
+
+
+@njit(cache=True, nogil=True)
+def solve_path(P, path, BT, L, Tts, S, q_prev, limit, k0, out, info):  # pragma: no cover - compiled
+    """Warm-started samples of a path: sample k of Tts (M, 4, 4), for k = k0, k0 + 1, …, solved as `solve` would from
+    the previous sample's answer (q_prev (n,) for k0), into out[k] (M, n) and info[k] (M, NI).
+
+    Stops at the first sample that is not solved or whose answer moves a joint by more than limit (n,) from the
+    previous one (not checked for k = 0) and returns its index, M when every sample passed; q_prev ends as the last
+    accepted answer. cartesian_path handles the sample it stopped at (subdivision, the reason) and calls again.
+    """
+    M = Tts.shape[0]
+    n = L.shape[0]
+    row = np.empty(n + NI)
+    for k in range(k0, M):
+        _solve_core(P, path, BT, L, Tts[k], S, q_prev, q_prev, row)
+        for j in range(NI):
+            info[k, j] = row[n + j]
+        for j in range(n):
+            out[k, j] = row[j]
+        if row[n + 4] < 0.5:
+            return k
+        if k > 0:
+            for j in range(n):
+                # not (d <= limit): a NaN limit counts as a jump, as in trajectory._jump
+                if not (abs(row[j] - q_prev[j]) - limit[j] <= 0.0):
+                    return k
+        for j in range(n):
+            q_prev[j] = row[j]
+    return M

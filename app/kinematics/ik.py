@@ -16,7 +16,8 @@ joint inside its inclusive limits. Revolute results are moved by multiples of 2�
 (when the limits allow) so that warm-started paths stay continuous.
 
 The whole solve (iterations, restarts, verification) runs in one compiled call (_ik_kernels.py); a batch runs its
-targets in parallel, each exactly as the single solver would.
+targets on numba's thread count with a dynamic schedule (_run_batch), each exactly as the single solver would, and a
+warm-started path (trajectory.cartesian_path) runs its samples in one compiled call too (_solve_path).
 
 A note on masked rotations: the rz row of the error is the z component of log(R_t · Rᵀ). For the arms that need a
 partial mask (SCARA, the Cartesian 4-axis) the tool's z axis stays parallel to world z, so on reachable targets
@@ -25,10 +26,15 @@ that component is exactly the yaw difference; on a target whose z axis the arm c
 
 from __future__ import annotations
 
+import itertools
 import math
+import threading
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import NamedTuple
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -120,17 +126,61 @@ def _weights(robot: Robot, mask: ArrayLike | None) -> Array:
     return w
 
 
-def _params(robot: Robot, w: Array, tol: float, max_iter: int, restarts: int, seed: int) -> Array:
+class _Plan(NamedTuple):
+    """What every solve of one robot with one mask and one set of settings passes to the kernels, built and validated
+    once (a warm solve is a few µs of compiled work, so per-call validation and packing would dominate it)."""
+
+    n: int
+    P: Array
+    path: NDArray[np.int64]
+    BT: Array
+    L: Array
+    cold: Array  # the cold start q (n,)
+    w: Array  # the mask weights (6,)
+    S: Array  # the kernels' parameters (NS + 6,); never written by them
+
+
+def _mask_key(robot: Robot, mask: ArrayLike | None) -> tuple[float, ...] | None:
+    """A hashable stand-in for the mask (None: the robot's own); a mask of the wrong shape is reported here."""
+    if mask is None:
+        return None
+    w = np.asarray(mask, dtype=np.float64)
+    if w.shape != (6,):
+        _weights(robot, w)  # raises the mask error
+    return tuple(w.tolist())
+
+
+@lru_cache(maxsize=1024)
+def _plan_cached(
+    robot: Robot, mask_key: tuple[float, ...] | None, tol: float, max_iter: int, restarts: int, seed: int
+) -> _Plan:
+    return _make_plan(robot, mask_key, tol, max_iter, restarts, seed)
+
+
+def _make_plan(
+    robot: Robot, mask_key: tuple[float, ...] | None, tol: float, max_iter: int, restarts: int, seed: int
+) -> _Plan:
+    w = _weights(robot, mask_key)
     if not tol > 0:
         raise ValueError(f"tol must be > 0, got {tol}")
     if max_iter < 0 or restarts < 0:
         raise ValueError(f"max_iter and restarts must be >= 0, got {max_iter}, {restarts}")
-    n = robot.n
-    S = np.empty(_ik_kernels.NS + 6 + 2 * n)
+    S = np.empty(_ik_kernels.NS + 6)
     # the seed enters splitmix64 as its 64-bit state; keep it a non-negative integer below 2^53 (exact in float64)
     S[0:4] = (tol, max_iter, restarts, int(seed) % (1 << 53))
     S[4:10] = w
-    return S
+    L, cold = _limits(robot)
+    P, path, BT = _packed(robot)
+    return _Plan(robot.n, P, path, BT, L, cold, w, S)
+
+
+def _plan(robot: Robot, mask: ArrayLike | None, tol: float, max_iter: int, restarts: int, seed: int) -> _Plan:
+    """The validated, packed parameters of a solve (cached per robot, mask and settings)."""
+    key = _mask_key(robot, mask)
+    try:
+        return _plan_cached(robot, key, tol, max_iter, restarts, seed)
+    except TypeError:  # an unhashable setting (a 0-d array as tol, say): build it without the cache
+        return _make_plan(robot, key, tol, max_iter, restarts, seed)
 
 
 def _as_target(T_target: ArrayLike) -> Array:
@@ -163,25 +213,28 @@ def ik(
     max_iter: LM iterations per attempt; restarts: random restarts inside the limits after a failed first attempt;
     seed: the restarts' generator seed (the same inputs give the same result).
     """
-    T = _as_target(T_target)
-    if T.ndim == 3:
-        return ik_batch(robot, T, q0, mask, tol, max_iter, restarts, seed)
-    n = robot.n
-    S = _params(robot, _weights(robot, mask), tol, max_iter, restarts, seed)
-    L, cold = _limits(robot)
+    # The single solve is the drag / jog / path hot path: a warm solve is ~2 µs of compiled work, so the Python here
+    # is kept to a few cheap checks (settings come validated from a cache; finiteness is checked in the kernel).
+    T = np.ascontiguousarray(T_target, dtype=np.float64)
+    if T.shape != (4, 4):
+        if T.ndim == 3 and T.shape[1:] == (4, 4):
+            return ik_batch(robot, T, q0, mask, tol, max_iter, restarts, seed)
+        _as_target(T)  # raises the shape error
+    p = _plan(robot, mask, tol, max_iter, restarts, seed)
+    n = p.n
     if q0 is None:
-        S[10 : 10 + n] = cold
-        S[10 + n :] = cold
+        qa = p.cold
     else:
-        qa = np.asarray(q0, dtype=np.float64)
-        if qa.shape != (n,) or not np.all(np.isfinite(qa)):
+        qa = np.ascontiguousarray(q0, dtype=np.float64)
+        if qa.shape != (n,):
             raise ValueError(f"{robot.name}: q0 must be {n} finite joint values, got {qa!r}")
-        S[10 : 10 + n] = qa
-        S[10 + n :] = qa
-    P, path, BT = _packed(robot)
     out = np.empty(n + _ik_kernels.NI)
-    _ik_kernels.solve(P, path, BT, L, T, S, out)
-    return _result(robot, T, out, S[4:10], tol)
+    bad = _ik_kernels.solve(p.P, p.path, p.BT, p.L, T, p.S, qa, out)
+    if bad:
+        if bad == _ik_kernels.BAD_TARGET:
+            raise ValueError("T_target has non-finite entries")
+        raise ValueError(f"{robot.name}: q0 must be {n} finite joint values, got {qa!r}")
+    return _result(robot, T, out, p.w, tol)
 
 
 def ik_batch(
@@ -201,26 +254,24 @@ def ik_batch(
     T = _as_target(T_target)
     if T.ndim == 2:
         T = T[None]
-    N, n = T.shape[0], robot.n
-    w = _weights(robot, mask)
-    S = _params(robot, w, tol, max_iter, restarts, seed)
-    L, cold = _limits(robot)
+    N = T.shape[0]
+    p = _plan(robot, mask, tol, max_iter, restarts, seed)
+    n = p.n
     if q0 is None:
-        Q = np.broadcast_to(cold, (N, n))
+        Q = np.broadcast_to(p.cold, (N, n))
     else:
         Q = np.asarray(q0, dtype=np.float64)
         if Q.shape not in ((n,), (N, n)) or not np.all(np.isfinite(Q)):
             raise ValueError(f"{robot.name}: q0 must have shape ({n},) or ({N}, {n}), finite, got {Q.shape}")
         Q = np.broadcast_to(Q, (N, n))
     starts = np.ascontiguousarray(np.concatenate([Q, Q], axis=1))
-    P, path, BT = _packed(robot)
     out = np.empty((N, n + _ik_kernels.NI))
-    _ik_kernels.solve_batch(P, path, BT, L, T, S, starts, out)
+    _run_batch(p, T, starts, out)
     success = out[:, n + 4] > 0.5
     q = np.ascontiguousarray(out[:, :n])
     reasons = [""] * N
     for i in np.flatnonzero(~success):
-        reasons[i] = _reason(robot, q[i], T[i], w, tol, out[i, n], out[i, n + 1], int(out[i, n + 2]))
+        reasons[i] = _reason(robot, q[i], T[i], p.w, tol, out[i, n], out[i, n + 1], int(out[i, n + 2]))
     return BatchIKResult(
         q=q,
         success=success,
@@ -232,20 +283,67 @@ def ik_batch(
     )
 
 
+# --- running a batch on several threads ----------------------------------------------------------------------------
+# A batch is split into chunks that the threads take from a shared counter (a dynamic schedule), each chunk one
+# GIL-free compiled call. numba's prange split the targets statically, half per thread, and its OpenMP threads spin
+# while they wait: on a shared, loaded machine the batch then waited for the starved thread (measured 3-10x slower
+# than one thread, docs/benchmarks.md). With a dynamic schedule a thread that gets less CPU simply takes fewer chunks.
+# The thread count is numba's (numba.set_num_threads / NUMBA_NUM_THREADS), so existing settings keep their meaning.
+_CHUNKS_PER_THREAD = 8  # enough chunks that the last one finishing late costs little
+_MIN_PER_THREAD = 16  # below this many targets a thread, handing work to a thread (~20-50 µs) is not worth it
+_pool: tuple[ThreadPoolExecutor, int] | None = None  # (the helper threads, how many)
+_pool_lock = threading.Lock()
+
+
+def _executor(workers: int) -> ThreadPoolExecutor:
+    """A pool of at least `workers` helper threads, created on first use and grown when numba's count grows."""
+    global _pool
+    with _pool_lock:
+        if _pool is None or _pool[1] < workers:
+            _pool = (ThreadPoolExecutor(max_workers=workers, thread_name_prefix="pendant-ik"), workers)
+        return _pool[0]
+
+
+def _run_batch(p: _Plan, T: Array, starts: Array, out: Array) -> None:
+    """out[i] <- the solve of target T[i] from starts[i] (see _ik_kernels.solve_range), on numba's thread count."""
+    N = T.shape[0]
+    args = (p.P, p.path, p.BT, p.L, T, p.S, starts, out)
+    threads = min(numba.get_num_threads(), N // _MIN_PER_THREAD)
+    if threads <= 1:
+        _ik_kernels.solve_range(*args, 0, N)
+        return
+    size = -(-N // (threads * _CHUNKS_PER_THREAD))
+    chunks = itertools.count()  # next() on it is atomic under the GIL: each chunk goes to exactly one thread
+
+    def work() -> None:
+        while (c := next(chunks)) * size < N:
+            _ik_kernels.solve_range(*args, c * size, min((c + 1) * size, N))
+
+    helpers = [_executor(threads - 1).submit(work) for _ in range(threads - 1)]
+    work()  # the calling thread works too
+    for f in helpers:
+        f.result()
+
+
+def _solve_path(
+    robot: Robot, T: Array, q_prev: Array, mask: ArrayLike | None, tol: float, limit: Array, k0: int, out: Array
+) -> int:
+    """Samples k0, k0 + 1, … of a path T (M, 4, 4) solved warm-started in one compiled call (cartesian_path's fast
+    path), each exactly as ik(robot, T[k], q0=previous answer, mask=mask, tol=tol, restarts=0) would: out (M, n)
+    receives the answers and q_prev (n,) ends as the last accepted one. Returns the first sample not solved, or whose
+    answer moves a joint by more than limit (n,) from the previous sample (k > 0), or M."""
+    p = _plan(robot, mask, tol, DEFAULT_MAX_ITER, 0, 0)
+    info = np.empty((T.shape[0], _ik_kernels.NI))
+    return int(_ik_kernels.solve_path(p.P, p.path, p.BT, p.L, T, p.S, q_prev, limit, k0, out, info))
+
+
 def _result(robot: Robot, T: Array, out: Array, w: Array, tol: float) -> IKResult:
-    n = robot.n
-    ok = bool(out[n + 4] > 0.5)
-    q = out[:n].copy()
-    pe, re, iters = float(out[n]), float(out[n + 1]), int(out[n + 2])
-    return IKResult(
-        q=q,
-        success=ok,
-        position_error=pe,
-        rotation_error=re,
-        iterations=iters,
-        restarts_used=int(out[n + 3]),
-        reason="" if ok else _reason(robot, q, T, w, tol, pe, re, iters),
-    )
+    n = out.shape[0] - _ik_kernels.NI
+    pe, re, iters, used, ok = out[n:].tolist()
+    q = out[:n]  # out is this call's own buffer: no copy needed
+    if ok > 0.5:
+        return IKResult(q, True, pe, re, int(iters), int(used))
+    return IKResult(q, False, pe, re, int(iters), int(used), _reason(robot, q, T, w, tol, pe, re, int(iters)))
 
 
 def _reason(robot: Robot, q: Array, T: Array, w: Array, tol: float, pe: float, re: float, iters: int) -> str:
@@ -309,10 +407,8 @@ def ik_solutions(
     T = _as_target(T_target)
     if T.ndim != 2:
         raise ValueError("ik_solutions takes one (4, 4) target")
-    n = robot.n
-    w = _weights(robot, mask)
-    S = _params(robot, w, tol, max_iter, 0, seed)
-    L, cold = _limits(robot)
+    p = _plan(robot, mask, tol, max_iter, 0, seed)
+    n, L, cold = p.n, p.L, p.cold
     ref = cold if q_current is None else np.asarray(q_current, dtype=np.float64)
     if ref.shape != (n,):
         raise ValueError(f"{robot.name}: q_current must have shape ({n},), got {ref.shape}")
@@ -324,9 +420,8 @@ def ik_solutions(
     Q[:, :n] = rng.uniform(lo, hi, size=(k, n))
     Q[0, :n] = ref
     Q[:, n:] = ref
-    P, path, BT = _packed(robot)
     out = np.empty((k, n + _ik_kernels.NI))
-    _ik_kernels.solve_batch(P, path, BT, L, np.ascontiguousarray(np.repeat(T[None], k, axis=0)), S, Q, out)
+    _run_batch(p, np.ascontiguousarray(np.repeat(T[None], k, axis=0)), Q, out)
     found = out[out[:, n + 4] > 0.5]
     order = np.argsort(np.linalg.norm(found[:, :n] - ref, axis=1), kind="stable")
     rev = L[:, 3] > 0.5

@@ -387,9 +387,9 @@ def cartesian_path(
     (max |Δq| above max_step): PathResult.failed_index names it and reason says why (out of reach by how much, the
     joint held at its limit, or the joint that would jump) — never a silent jump.
     """
-    from .ik import IKResult, ik  # ik is the heavy (compiled) module; import it when a path is asked for
+    from .ik import IKResult, _solve_path, ik  # ik is the heavy (compiled) module; import it when a path is asked for
 
-    T = np.asarray(T_list, dtype=np.float64)
+    T = np.ascontiguousarray(T_list, dtype=np.float64)
     if T.ndim != 3 or T.shape[1:] != (4, 4):
         raise ValueError(f"cartesian_path: T_list must have shape (M, 4, 4), got {T.shape}")
     if T.shape[0] == 0:
@@ -397,24 +397,32 @@ def cartesian_path(
     if not np.all(np.isfinite(T)):
         raise ValueError("cartesian_path: T_list contains NaN or inf")
     n = robot.n
-    q_prev = np.asarray(q0, dtype=np.float64)
+    q_prev = np.array(q0, dtype=np.float64)  # a copy: the compiled path updates it in place
     if q_prev.shape != (n,) or not np.all(np.isfinite(q_prev)):
         raise ValueError(f"cartesian_path: q0 must be {n} finite joint values, got {q_prev!r}")
     limit = _jump_limits(robot) if max_step is None else np.broadcast_to(np.abs(np.asarray(max_step, float)), (n,))
+    limit = np.ascontiguousarray(limit, dtype=np.float64)
 
     def solve(target: Array, start: Array) -> IKResult:
         res = ik(robot, target, q0=start, mask=mask, tol=tol, restarts=0)
         assert isinstance(res, IKResult)
         return res
 
-    out = np.empty((T.shape[0], n))
-    T_prev: Array | None = None
-    for k in range(T.shape[0]):
+    M = T.shape[0]
+    out = np.empty((M, n))
+    k = 0
+    while True:
+        # The samples that solve at once without a jump, in one compiled call (each exactly the ik call `solve`
+        # makes); it stops at a sample that needs more, which the loop body below handles as it always did.
+        k = _solve_path(robot, T, q_prev, mask, tol, limit, k, out)
+        if k == M:
+            break
         res = solve(T[k], q_prev)
         why = "" if res.success else res.reason
         jump = _jump(robot, q_prev, res.q, limit) if res.success and k > 0 else ""
-        if (why or jump) and T_prev is not None:
+        if (why or jump) and k > 0:
             # approach the sample through intermediate poses, each warm-started from the last
+            T_prev = T[k - 1]
             q_step, ok = q_prev, True
             for s in (*SUBDIVIDE, 1.0):
                 T_s = ctraj(T_prev, T[k], s=[s])[0] if s < 1.0 else T[k]
@@ -426,9 +434,9 @@ def cartesian_path(
             if ok:
                 res, why, jump = r, "", ""
         if why or jump:
-            where = f"sample {k} of {T.shape[0]}"
+            where = f"sample {k} of {M}"
             return PathResult(q=out[:k].copy(), success=False, failed_index=k, reason=f"{where}: {why or jump}")
         out[k] = res.q
-        q_prev = res.q
-        T_prev = T[k]
+        q_prev[:] = res.q
+        k += 1
     return PathResult(q=out, success=True)

@@ -57,6 +57,7 @@ def warm_up() -> None:
     from app.kinematics import fk, fk_frames, jacobian
     from app.kinematics.dh import dh_rows, robot_from_dh
     from app.kinematics.ik import ik
+    from app.kinematics.trajectory import cartesian_path
 
     robot = robot_from_dh(dh_rows("standard", [0, 0], [0, 0], [1.0, 1.0], [0, 0]), name="warm-up")
     q = np.array([0.3, 0.4])
@@ -65,6 +66,7 @@ def warm_up() -> None:
     jacobian(robot, q)
     ik(robot, fk(robot, q), mask=[1, 1, 0, 0, 0, 0])
     ik(robot, np.stack([fk(robot, q)] * 2), mask=[1, 1, 0, 0, 0, 0])
+    cartesian_path(robot, np.stack([fk(robot, q)] * 2), q, mask=[1, 1, 0, 0, 0, 0])  # the compiled path kernel
 
 
 class PendantServer:

@@ -95,3 +95,29 @@ def test_bad_arguments(cartesian) -> None:
         cartesian_path(cartesian, np.eye(4), np.zeros(4))
     with pytest.raises(ValueError, match="q0"):
         cartesian_path(cartesian, np.eye(4)[None], np.zeros(3))
+
+
+@pytest.mark.parametrize("name", ["puma560.yaml", "scara.yaml", "panda.yaml"])
+def test_compiled_path_equals_a_loop_of_ik(name: str) -> None:
+    # cartesian_path solves its samples in one compiled call; every sample must equal the warm-started ik call it
+    # replaces, including where the path stops.
+    from app.kinematics import ik
+    from app.kinematics.trajectory import _jump, _jump_limits
+
+    r = load_robot(ROBOTS / name)
+    rng = np.random.default_rng(3)
+    lo = np.where(np.isfinite(r.qlim[:, 0]), r.qlim[:, 0], -math.pi)
+    hi = np.where(np.isfinite(r.qlim[:, 1]), r.qlim[:, 1], math.pi)
+    for _ in range(3):
+        q0 = rng.uniform(0.5 * lo, 0.5 * hi)
+        T0 = fk(r, q0)
+        T1 = T0.copy()
+        T1[:3, 3] += rng.normal(0.0, 0.2, 3)
+        res = cartesian_path(r, ctraj(T0, T1, 60), q0)
+        q = q0
+        for k in range(res.q.shape[0]):
+            s = ik(r, ctraj(T0, T1, 60)[k], q0=q, restarts=0)
+            if not s.success or (k > 0 and _jump(r, q, s.q, _jump_limits(r))):
+                break  # a sample approached through subdivision (or the end): the other tests cover those
+            np.testing.assert_array_equal(res.q[k], s.q)
+            q = s.q

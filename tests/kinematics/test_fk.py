@@ -160,3 +160,16 @@ def test_tree_and_mimic() -> None:
 def test_bad_shapes_rejected() -> None:
     with pytest.raises(ValueError, match=r"shape \(6,\)"):
         fk(fanuc(), np.zeros(5))
+
+
+def test_batch_half_angle_sin_cos_at_awkward_angles() -> None:
+    # The float64 batch takes sin and cos from tan(v/2) (fk.py); check it against the compiled single path (math.sin,
+    # math.cos) where that identity is least comfortable: multiples of π/2 (t = ±1, 0, ±∞-ish near π), angles near π,
+    # and large multi-turn values of a continuous joint.
+    r = fanuc()
+    base = np.array([0.0, math.pi / 2, -math.pi / 2, math.pi, -math.pi, math.pi - 1e-12, 3 * math.pi, 1e3, -7e4])
+    q = np.stack([np.roll(np.resize(base, r.n), k) for k in range(len(base))])
+    T_batch = fk(r, q)
+    T_rows = np.stack([fk(r, row) for row in q])
+    np.testing.assert_allclose(T_batch, T_rows, atol=1e-13)
+    np.testing.assert_allclose(fk_positions(r, q, dtype=np.float64), T_rows[:, :3, 3], atol=1e-13)

@@ -278,3 +278,52 @@ def test_bad_inputs_are_errors() -> None:
         ik(r, np.eye(4), mask=np.zeros(6))
     with pytest.raises(ValueError, match="q0"):
         ik(r, np.eye(4), q0=np.zeros(5))
+
+
+def test_batch_on_threads_equals_one_thread_and_single() -> None:
+    # ik.py schedules a batch dynamically over numba's thread count; the answer must not depend on it.
+    import numba
+
+    r = robot("puma560.yaml")
+    rng = np.random.default_rng(8)
+    Q = random_q(r, rng, 96)
+    T = fk(r, Q)
+    T[::17, :3, 3] += 5.0  # a few failures
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = ik(r, T, restarts=3)
+        numba.set_num_threads(threads)  # the default: all cores
+        many = ik(r, T, restarts=3)
+    finally:
+        numba.set_num_threads(threads)
+    assert isinstance(one, BatchIKResult) and isinstance(many, BatchIKResult)
+    np.testing.assert_array_equal(one.q, many.q)
+    assert one.reasons == many.reasons
+    for i in (0, 17, 50, 95):
+        np.testing.assert_array_equal(many.q[i], single(r, T[i], restarts=3).q)
+
+
+def test_non_finite_inputs_are_errors() -> None:
+    r = robot("puma560.yaml")
+    T = np.eye(4)
+    T[0, 3] = np.nan
+    with pytest.raises(ValueError, match="T_target"):
+        ik(r, T)
+    with pytest.raises(ValueError, match="q0"):
+        ik(r, np.eye(4), q0=np.full(6, np.inf))
+    with pytest.raises(ValueError, match="mask"):
+        ik(r, np.eye(4), mask=[1, 1, 1, np.nan, 0, 0])
+
+
+def test_settings_cache_keeps_masks_apart() -> None:
+    # ik caches the validated settings per robot and mask: a second mask must not reuse the first one's.
+    r = robot("puma560.yaml")
+    q = np.radians([10.0, 20.0, 30.0, 40.0, 50.0, 60.0])
+    T = fk(r, q)
+    T_moved = T.copy()
+    T_moved[:3, :3] = T[:3, :3] @ np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    full = single(r, T_moved, q0=q, restarts=0, max_iter=5)
+    pos = single(r, T_moved, q0=q, mask=[1, 1, 1, 0, 0, 0], restarts=0)
+    assert pos.success and pos.iterations == 0  # the position already matches
+    assert not full.success or full.iterations > 0

@@ -4,8 +4,8 @@ latency (the figures come from the benchmarks)."""
 from __future__ import annotations
 
 import importlib.util
+import subprocess
 import sys
-import tracemalloc
 from pathlib import Path
 from types import ModuleType
 
@@ -43,16 +43,16 @@ def test_every_client_follows_its_own_slider(server: PendantServer) -> None:
     assert result.correct
 
 
-def test_soak_returns_to_baseline(server: PendantServer) -> None:
-    soak = bench("soak")
-    started = not tracemalloc.is_tracing()
-    if started:
-        tracemalloc.start()
-    try:
-        result = soak.soak(server, cycles=30, warm_up=5)
-    finally:
-        if started:
-            tracemalloc.stop()
-    assert result.threads_left == []
-    assert result.ratio <= 1.10, result.summary()
-    assert server.sessions == {}
+def test_soak_returns_to_baseline() -> None:
+    """benchmarks/soak.py in its own process with 30 cycles: tracemalloc starts there before anything is imported, so
+    the baseline is the whole server's memory (in this test process most of it was allocated before tracing could
+    start, and a 10 % bound on the rest would measure import caches, not sessions)."""
+    proc = subprocess.run(
+        [sys.executable, str(BENCHMARKS / "soak.py"), "--cycles", "30", "--warm-up", "5"],
+        capture_output=True,
+        text=True,
+        timeout=240,
+    )
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    assert "threads of ours left: none" in out and "within 10% of the baseline and no thread of ours left: yes" in out

@@ -29,7 +29,7 @@ def test_slider_moves_drawn_tool_to_fk(server: PendantServer) -> None:
     client.set_gui(client.find_gui("J1"), 40.0)  # degrees, as a browser sends it
     assert wait_until(lambda: slider.value == 40.0 and session.snapshot.q[0][0] == pytest.approx(math.radians(40.0)))
     q = session.snapshot.q[0]
-    np.testing.assert_allclose(tool_position(session), fk(robot, q)[:3, 3], atol=1e-6)
+    assert wait_until(lambda: np.allclose(tool_position(session), fk(robot, q)[:3, 3], atol=1e-6))
     # and the browser received the same position for the tool frame node
     name = f"/pendant/r0/f{len(robot.joints) + 1}"
     assert client.wait_for(lambda: np.allclose(client.positions.get(name, (0, 0, 0)), fk(robot, q)[:3, 3], atol=1e-5))
