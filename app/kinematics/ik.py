@@ -29,7 +29,6 @@ from __future__ import annotations
 import itertools
 import math
 import threading
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import NamedTuple
@@ -290,22 +289,14 @@ def ik_batch(
 # than one thread, docs/benchmarks.md). With a dynamic schedule a thread that gets less CPU simply takes fewer chunks.
 # The thread count is numba's (numba.set_num_threads / NUMBA_NUM_THREADS), so existing settings keep their meaning.
 _CHUNKS_PER_THREAD = 8  # enough chunks that the last one finishing late costs little
-_MIN_PER_THREAD = 16  # below this many targets a thread, handing work to a thread (~20-50 µs) is not worth it
-_pool: tuple[ThreadPoolExecutor, int] | None = None  # (the helper threads, how many)
-_pool_lock = threading.Lock()
-
-
-def _executor(workers: int) -> ThreadPoolExecutor:
-    """A pool of at least `workers` helper threads, created on first use and grown when numba's count grows."""
-    global _pool
-    with _pool_lock:
-        if _pool is None or _pool[1] < workers:
-            _pool = (ThreadPoolExecutor(max_workers=workers, thread_name_prefix="pendant-ik"), workers)
-        return _pool[0]
+_MIN_PER_THREAD = 32  # below this many targets a thread, starting one (~50-100 µs) is not worth it
 
 
 def _run_batch(p: _Plan, T: Array, starts: Array, out: Array) -> None:
-    """out[i] <- the solve of target T[i] from starts[i] (see _ik_kernels.solve_range), on numba's thread count."""
+    """out[i] <- the solve of target T[i] from starts[i] (see _ik_kernels.solve_range), on numba's thread count.
+
+    The helper threads live for this call only (started here, joined before it returns), so a batch leaves no thread
+    behind and needs no process-wide pool."""
     N = T.shape[0]
     args = (p.P, p.path, p.BT, p.L, T, p.S, starts, out)
     threads = min(numba.get_num_threads(), N // _MIN_PER_THREAD)
@@ -314,15 +305,23 @@ def _run_batch(p: _Plan, T: Array, starts: Array, out: Array) -> None:
         return
     size = -(-N // (threads * _CHUNKS_PER_THREAD))
     chunks = itertools.count()  # next() on it is atomic under the GIL: each chunk goes to exactly one thread
+    errors: list[BaseException] = []
 
     def work() -> None:
-        while (c := next(chunks)) * size < N:
-            _ik_kernels.solve_range(*args, c * size, min((c + 1) * size, N))
+        try:
+            while (c := next(chunks)) * size < N:
+                _ik_kernels.solve_range(*args, c * size, min((c + 1) * size, N))
+        except BaseException as exc:  # re-raised in the calling thread
+            errors.append(exc)
 
-    helpers = [_executor(threads - 1).submit(work) for _ in range(threads - 1)]
+    helpers = [threading.Thread(target=work, name="pendant-ik-batch", daemon=True) for _ in range(threads - 1)]
+    for t in helpers:
+        t.start()
     work()  # the calling thread works too
-    for f in helpers:
-        f.result()
+    for t in helpers:
+        t.join()
+    if errors:
+        raise errors[0]
 
 
 def _solve_path(

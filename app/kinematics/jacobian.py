@@ -109,3 +109,20 @@ def derive_mask(robot: Robot, samples: int = 16, seed: int = 0) -> Array:
     mask = np.zeros(6)
     mask[keep] = 1.0
     return mask
+
+
+def task_measures(robot: Robot, q: ArrayLike, mask: ArrayLike | None = None) -> tuple[float, float]:
+    """(manipulability, condition number) of the task-row Jacobian from one SVD: the readout's two numbers.
+
+    √det(J_t J_tᵀ) = Π σ_i when J_t has no more rows than columns, else 0; the condition number σ_max / σ_min is inf
+    when J_t loses rank. Same rows and definitions as manipulability() and condition_number().
+    """
+    Jt = _task_jacobian(robot, q, mask, False)
+    if Jt.shape[0] == 0:
+        return 0.0, float("inf")
+    s = np.linalg.svd(Jt, compute_uv=False)
+    full = Jt.shape[0] <= Jt.shape[1]
+    w = float(np.prod(s)) if full else 0.0
+    if not full or s[-1] <= 1e-12 * max(s[0], 1e-300):
+        return w, float("inf")
+    return w, float(s[0] / s[-1])

@@ -75,6 +75,29 @@ def movable(robot: Robot, q: ArrayLike, frame: Frame, axis: str, mask: ArrayLike
     return bool(np.linalg.norm(d[m == 0]) < 1e-9)
 
 
+def movable_axes(robot: Robot, q: ArrayLike, frame: Frame, mask: ArrayLike | None = None) -> tuple[bool, ...]:
+    """movable() for all six AXES at once (one fk for the tool frame): what a jog panel shows on every update."""
+    m = robot.task_mask if mask is None else np.asarray(mask, dtype=np.float64)
+    if frame == "world":
+        R = np.eye(3)
+    elif frame == "base":
+        R = robot.base[:3, :3]
+    else:
+        R = _axis_frame(robot, q, frame)
+    out = []
+    for k in range(6):
+        d = np.zeros(6)
+        d[(k // 3) * 3 : (k // 3) * 3 + 3] = R[:, k % 3]
+        out.append(bool(np.linalg.norm(d[m == 0]) < 1e-9))
+    return tuple(out)
+
+
+def _axis_frame(robot: Robot, q: ArrayLike, frame: Frame) -> Array:
+    if frame != "tool":
+        raise ValueError(f"frame must be one of {', '.join(FRAMES)}, got {frame!r}")
+    return fk(robot, q)[:3, :3]
+
+
 def jog_target(robot: Robot, q: ArrayLike, frame: Frame, axis: str, amount: float) -> Array:
     """The tool pose (4, 4) after a step of `amount` [m for x y z | rad for rx ry rz] from fk(q)."""
     T = fk(robot, q)

@@ -1,7 +1,7 @@
 """Drawing a scene (robots, static bodies, frames) into one viser SceneApi, and moving it to new joint values.
 
-Each robot gets one scene node per link frame (placed at fk_frames every update) with its meshes as children, so an
-update sends only poses. All poses come from app.kinematics; nothing here computes kinematics.
+Each robot gets one scene node per link frame, nested as its chain is, with its meshes as children, so an update sends
+only the poses of the frames that moved. All poses come from app.kinematics; nothing here computes kinematics.
 """
 
 from __future__ import annotations
@@ -13,7 +13,8 @@ import numpy as np
 import viser
 
 from app.geometry import link_radius, merged_by_frame, primitive_mesh, robot_shapes, robot_size
-from app.kinematics import Robot, convert, fk_frames
+from app.kinematics import Robot, convert
+from app.kinematics.poses import frame_poses
 from app.kinematics.transforms import matrix_to_quat
 from app.robotfile.scene import Scene
 
@@ -62,9 +63,16 @@ class RobotNodes:
     dh_labels: list[viser.LabelHandle] = field(default_factory=list)
 
 
-def _pose(handle: viser.FrameHandle | viser.LabelHandle, T: np.ndarray) -> None:
-    handle.position = T[:3, 3]
-    handle.wxyz = matrix_to_quat(T)
+def _place(handles: list[viser.FrameHandle], poses: np.ndarray, sent: dict[int, bytes]) -> None:
+    """Send each handle its pose (x y z qw qx qy qz) unless it is the one last sent: a slider moves only the frames
+    after its joint, and every property set costs a message (and viser's own comparison)."""
+    for handle, pose in zip(handles, poses):
+        key = pose.tobytes()
+        if sent.get(id(handle)) == key:
+            continue
+        sent[id(handle)] = key
+        handle.position = pose[:3]
+        handle.wxyz = pose[3:]
 
 
 def dh_label(robot: Robot, i: int, tr: Translator) -> str:
@@ -113,6 +121,7 @@ class SceneView:
         self.tr = tr
         self.toggles = toggles
         self.robots: list[RobotNodes] = []
+        self._sent: dict[int, bytes] = {}  # id(frame handle) -> the pose last sent
         size = max((robot_size(r.robot) for r in scene.robots), default=1.0)
         self.size = size
         up = np.asarray(scene.up, dtype=float)
@@ -139,18 +148,23 @@ class SceneView:
         api, base = self.api, f"{self.root}/r{i}"
         r = link_radius(robot)
         nj = len(robot.joints)
+        # Link frames are nested as the chain is (frame i under its parent's frame), each placed relative to its
+        # parent, so moving one joint re-sends one node. The base and the tool frame sit in the world.
+        node = [f"{base}/f0"]
+        for i, j in enumerate(robot.joints):
+            node.append(f"{node[j.parent + 1]}/f{i + 1}")
+        node.append(f"{base}/f{nj + 1}")
         frames = [
-            api.add_frame(f"{base}/f{k}", show_axes=False, axes_length=6 * r, axes_radius=0.3 * r)
-            for k in range(nj + 1)
+            api.add_frame(node[k], show_axes=False, axes_length=6 * r, axes_radius=0.3 * r) for k in range(nj + 1)
         ]
-        tool = api.add_frame(f"{base}/f{nj + 1}", show_axes=True, axes_length=6 * r, axes_radius=0.3 * r)
+        tool = api.add_frame(node[nj + 1], show_axes=True, axes_length=6 * r, axes_radius=0.3 * r)
         colors = {"base": JOINT_GREY, "joint": _darker(color), "rail": JOINT_GREY, "slider": _darker(color),
                   "link": color, "tool": JOINT_GREY}
         if robot.source is not None and robot.source.lower().endswith(".urdf"):
             # a URDF draws its own <visual> meshes; the kinematic primitives would hide them
             for k, (frame, mesh, rgb) in enumerate(urdf_meshes(robot, self.mesh_root)):
                 api.add_mesh_simple(
-                    f"{base}/f{frame}/urdf{k}",
+                    f"{node[frame]}/urdf{k}",
                     vertices=np.asarray(mesh.vertices, dtype=np.float32),
                     faces=np.asarray(mesh.faces, dtype=np.uint32),
                     color=_rgb(rgb or color),
@@ -158,14 +172,14 @@ class SceneView:
         else:
             for (frame, role), mesh in merged_by_frame(robot_shapes(robot)).items():
                 api.add_mesh_simple(
-                    f"{base}/f{frame}/{role}",
+                    f"{node[frame]}/{role}",
                     vertices=np.asarray(mesh.vertices, dtype=np.float32),
                     faces=np.asarray(mesh.faces, dtype=np.uint32),
                     color=_rgb(colors[role]),
                     flat_shading=False,
                 )
         names = [j.name for j in robot.joints]
-        labels = [api.add_label(f"{base}/f{k + 1}/label", names[k], visible=False) for k in range(nj)]
+        labels = [api.add_label(f"{node[k + 1]}/label", names[k], visible=False) for k in range(nj)]
         nodes = RobotNodes(robot, frames, tool, labels)
         if robot.dh is not None:
             other_conv = "modified" if robot.dh.convention == "standard" else "standard"
@@ -180,7 +194,7 @@ class SceneView:
                     api.add_label(f"{base}/dh/{k}/label", f"{short}{k}", font_screen_scale=0.8)
             for k in range(nj):
                 nodes.dh_labels.append(
-                    api.add_label(f"{base}/f{k + 1}/dh", dh_label(robot, k, self.tr), visible=False,
+                    api.add_label(f"{node[k + 1]}/dh", dh_label(robot, k, self.tr), visible=False,
                                   anchor="bottom-left")
                 )
         return nodes
@@ -203,13 +217,9 @@ class SceneView:
     def update(self, qs: tuple[np.ndarray, ...]) -> None:
         """Move every robot to its q (n,) [rad | m]."""
         for n, q in zip(self.robots, qs):
-            F = fk_frames(n.robot, q)
-            for handle, T in zip(n.frames, F[:-1]):
-                _pose(handle, T)
-            _pose(n.tool, F[-1])
+            _place([*n.frames, n.tool], frame_poses(n.robot, q, relative=True), self._sent)
             if n.dh_other is not None and self.toggles.dh_frames:
-                for handle, T in zip(n.dh_frames, fk_frames(n.dh_other, q)):
-                    _pose(handle, T)
+                _place(n.dh_frames, frame_poses(n.dh_other, q), self._sent)
 
     def tool_pose(self, i: int) -> tuple[np.ndarray, np.ndarray]:
         """(position (3,), wxyz (4,)) of robot i's drawn tool frame, as last sent."""

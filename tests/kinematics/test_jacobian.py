@@ -86,3 +86,14 @@ def test_translational_variant() -> None:
     q = RNG.uniform(-1, 1, 6)
     J = jacobian(r, q)[:3]
     assert manipulability(r, q, translational=True) == pytest.approx(math.sqrt(np.linalg.det(J @ J.T)), rel=1e-12)
+
+
+def test_task_measures_equal_the_separate_ones() -> None:
+    from app.kinematics.jacobian import task_measures
+
+    for r in (fanuc(), puma_like_mixed(), planar2()):
+        for _ in range(5):
+            q = RNG.uniform(-2, 2, r.n)
+            w, c = task_measures(r, q)
+            assert w == pytest.approx(manipulability(r, q), rel=1e-9, abs=1e-15)
+            assert c == pytest.approx(condition_number(r, q), rel=1e-9)

@@ -79,3 +79,12 @@ def test_scara_refuses_step_into_stretched_singularity(scara) -> None:
 def test_jog_target_world_rotation_keeps_position(fanuc) -> None:
     T = jog_target(fanuc, fanuc.home, "world", "rz", 0.3)
     np.testing.assert_allclose(T[:3, 3], fk(fanuc, fanuc.home)[:3, 3])
+
+
+@pytest.mark.parametrize("frame", ["world", "base", "tool"])
+def test_movable_axes_equals_movable(scara, fanuc, frame: str) -> None:
+    from app.kinematics.jog import AXES, movable_axes
+
+    for robot in (scara, fanuc):
+        q = robot.home
+        assert movable_axes(robot, q, frame) == tuple(movable(robot, q, frame, a) for a in AXES)

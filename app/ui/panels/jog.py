@@ -13,7 +13,7 @@ import viser
 
 from app.kinematics import Robot, fk
 from app.kinematics.ik import IKResult, ik, ik_solutions
-from app.kinematics.jog import AXES, FRAMES, WARN_RATIO, cartesian_step, follow, manipulability_ratio, movable
+from app.kinematics.jog import AXES, FRAMES, WARN_RATIO, cartesian_step, follow, manipulability_ratio, movable_axes
 from app.kinematics.transforms import homogeneous, matrix_to_quat, matrix_to_rpy, quat_to_matrix, rpy_to_matrix
 
 from ..state import Snapshot
@@ -240,9 +240,10 @@ class JogPanel(Panel):
         frame = self._frame()
         # viser cannot disable a button group: axes the mask cannot move are hidden and named in the status instead
         fixed = []
-        for (axis, b), label in zip(self.axis_buttons.items(), AXIS_LABELS):
-            ok = movable(robot, q, frame, axis)  # type: ignore[arg-type]
-            b.visible = ok
+        allowed = movable_axes(robot, q, frame)  # type: ignore[arg-type]
+        for (axis, b), label, ok in zip(self.axis_buttons.items(), AXIS_LABELS, allowed):
+            if b.visible != ok:
+                b.visible = ok
             if not ok:
                 fixed.append(label)
         ratio = manipulability_ratio(robot, q)

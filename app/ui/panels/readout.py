@@ -6,7 +6,8 @@ import html
 
 import numpy as np
 
-from app.kinematics import Robot, condition_number, fk, manipulability
+from app.kinematics import Robot, fk
+from app.kinematics.jacobian import task_measures
 from app.kinematics.transforms import matrix_to_quat, matrix_to_rpy
 
 from ..state import Snapshot
@@ -60,8 +61,7 @@ class ReadoutPanel(Panel):
             L = robot.units.length
             p = T[:3, 3]
             rpy = np.rad2deg(matrix_to_rpy(T))
-            w = manipulability(robot, q)
-            c = condition_number(robot, q)
+            w, c = task_measures(robot, q)
             mask = "".join(ax if m else "·" for ax, m in zip(("x", "y", "z", "rx", "ry", "rz"), robot.task_mask))
             matrix = "\n".join("  ".join(f"{v:9.4f}" for v in row) for row in T)
             md.content = "\n".join([
