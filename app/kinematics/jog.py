@@ -76,26 +76,30 @@ def movable(robot: Robot, q: ArrayLike, frame: Frame, axis: str, mask: ArrayLike
 
 
 def movable_axes(robot: Robot, q: ArrayLike, frame: Frame, mask: ArrayLike | None = None) -> tuple[bool, ...]:
-    """movable() for all six AXES at once (one fk for the tool frame): what a jog panel shows on every update."""
-    m = robot.task_mask if mask is None else np.asarray(mask, dtype=np.float64)
-    if frame == "world":
-        R = np.eye(3)
-    elif frame == "base":
-        R = robot.base[:3, :3]
-    else:
-        R = _axis_frame(robot, q, frame)
-    out = []
-    for k in range(6):
-        d = np.zeros(6)
-        d[(k // 3) * 3 : (k // 3) * 3 + 3] = R[:, k % 3]
-        out.append(bool(np.linalg.norm(d[m == 0]) < 1e-9))
-    return tuple(out)
-
-
-def _axis_frame(robot: Robot, q: ArrayLike, frame: Frame) -> Array:
+    """movable() for all six AXES at once: what a jog panel shows on every update, so it is cheap (one fk for the tool
+    frame, nothing at all for the world and base frames, whose answer does not depend on q)."""
+    m = tuple(float(x) for x in (robot.task_mask if mask is None else np.asarray(mask, dtype=np.float64)))
+    if frame in ("world", "base"):
+        return _movable_fixed(robot, frame, m)
     if frame != "tool":
         raise ValueError(f"frame must be one of {', '.join(FRAMES)}, got {frame!r}")
-    return fk(robot, q)[:3, :3]
+    return _movable(fk(robot, q)[:3, :3].tolist(), m)
+
+
+@lru_cache(maxsize=256)
+def _movable_fixed(robot: Robot, frame: Frame, m: tuple[float, ...]) -> tuple[bool, ...]:
+    R = np.eye(3) if frame == "world" else robot.base[:3, :3]
+    return _movable(R.tolist(), m)
+
+
+def _movable(R: list[list[float]], m: tuple[float, ...]) -> tuple[bool, ...]:
+    """Axis k of R (3 × 3 nested lists) is movable when it has no component in a row the mask leaves out."""
+    out = []
+    for k in range(6):
+        rows = range(3) if k < 3 else range(3, 6)
+        col = k % 3
+        out.append(all(m[r] != 0 or abs(R[r % 3][col]) < 1e-9 for r in rows))
+    return tuple(out)
 
 
 def jog_target(robot: Robot, q: ArrayLike, frame: Frame, axis: str, amount: float) -> Array:

@@ -8,7 +8,8 @@ import numpy as np
 
 from app.kinematics import Robot, fk
 from app.kinematics.jacobian import task_measures
-from app.kinematics.transforms import matrix_to_quat, matrix_to_rpy
+from app.kinematics.poses import frame_poses
+from app.kinematics.transforms import matrix_to_rpy
 
 from ..state import Snapshot
 from .base import Panel
@@ -58,8 +59,9 @@ class ReadoutPanel(Panel):
         tr = self.tr
         for (robot, md, cp), q in zip(self.items, snap.q):
             T = fk(robot, q)
+            tool = frame_poses(robot, q)[-1]  # position and quaternion in one compiled call
             L = robot.units.length
-            p = T[:3, 3]
+            p = tool[:3]
             rpy = np.rad2deg(matrix_to_rpy(T))
             w, c = task_measures(robot, q)
             mask = "".join(ax if m else "·" for ax, m in zip(("x", "y", "z", "rx", "ry", "rz"), robot.task_mask))
@@ -70,7 +72,7 @@ class ReadoutPanel(Panel):
                 f"| | |\n|---|---|\n| xyz [{L}] | {fmt(p / robot.units.length_scale, 2 if L == 'mm' else 4)} |",
                 *([f"| xyz [m] | {fmt(p, 4)} |"] if L != "m" else []),
                 f"| RPY [°] | {fmt(rpy, 2)} |",
-                f"| quat wxyz | {fmt(matrix_to_quat(T), 4)} |",
+                f"| quat wxyz | {fmt(tool[3:], 4)} |",
                 f"| q | {fmt(robot.to_file_units(q), 2)} |",
                 f"| {tr('readout.manipulability')} | {w:.4g} |",
                 f"| {tr('readout.condition')} | {'∞' if not np.isfinite(c) else f'{c:.3g}'} |",
