@@ -133,8 +133,10 @@ def robot_shapes(robot: Robot) -> list[Shape]:
             out.append(Shape(i + 1, "slider", "box", (2.4 * r, 2.4 * r, 2.4 * r), axis_T))
         # the link: from this joint's axis to each child's axis (or to the tool point at the tip)
         p0, z0 = M[:3, 3], M[:3, :3] @ j.axis
-        targets = [(robot.joints[c].origin[:3, 3], robot.joints[c].origin[:3, :3] @ robot.joints[c].axis)
-                   for c in children.get(i, [])]
+        targets = [
+            (robot.joints[c].origin[:3, 3], robot.joints[c].origin[:3, :3] @ robot.joints[c].axis)
+            for c in children.get(i, [])
+        ]
         if i == robot.tip:
             targets.append((robot.tool[:3, 3], robot.tool[:3, 2]))
         for p1, z1 in targets:

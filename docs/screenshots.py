@@ -20,17 +20,28 @@ from app.ui.server import PendantServer
 
 HERE = Path(__file__).resolve().parent
 ROBOTS = HERE.parent / "robots"
-FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"]
+FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 
 def shoot(key: str, out: Path, setup=None, lang: str = "en") -> None:  # type: ignore[no-untyped-def]
     server = PendantServer([ROBOTS], port=0, watch=False, default=key, lang=lang)
     try:
         with sync_playwright() as p:
-            ctx = p.chromium.launch_persistent_context(tempfile.mkdtemp(), executable_path="/usr/bin/chromium",
-                                                       args=FLAGS, headless=True,
-                                                       viewport={"width": 1400, "height": 860})
+            ctx = p.chromium.launch_persistent_context(
+                tempfile.mkdtemp(),
+                executable_path="/usr/bin/chromium",
+                args=FLAGS,
+                headless=True,
+                viewport={"width": 1400, "height": 860},
+            )
             page = ctx.new_page()
             page.goto(server.url)
             page.locator("canvas").first.wait_for(timeout=60_000)

@@ -12,8 +12,11 @@ from app.kinematics import Robot
 def add_robot_options(p: argparse.ArgumentParser) -> None:
     """--robot (which robot of a scene) and --tip (the tool link of a URDF)."""
     p.add_argument("--robot", help="robot name, for a scene file with several robots")
-    p.add_argument("--tip", help="for a URDF: the link used as the tool (default: the end of the longest chain, or "
-                   "'tip:' in a <name>.pendant.yaml beside the URDF); `pendant check` lists the candidates")
+    p.add_argument(
+        "--tip",
+        help="for a URDF: the link used as the tool (default: the end of the longest chain, or "
+        "'tip:' in a <name>.pendant.yaml beside the URDF); `pendant check` lists the candidates",
+    )
 
 
 def pick_robot(path: str, name: str | None, tip: str | None = None) -> tuple[Robot, np.ndarray]:

@@ -21,14 +21,24 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
     p.add_argument("--host", default="127.0.0.1", help="interface to bind; 0.0.0.0 to reach it from other machines")
     p.add_argument("--port", type=int, default=8080, help="port (a busy port moves to the next free one; 0 = any)")
     p.add_argument("--shared", action="store_true", help="one robot state for every browser (classroom demo)")
-    p.add_argument("--lang", default=os.environ.get("PENDANT_LANG", "en"), choices=["en", "zh"],
-                   help="default interface language (env PENDANT_LANG)")
+    p.add_argument(
+        "--lang",
+        default=os.environ.get("PENDANT_LANG", "en"),
+        choices=["en", "zh"],
+        help="default interface language (env PENDANT_LANG)",
+    )
     p.add_argument("--robot", help="file selected when a browser opens (a key as listed in the picker)")
-    p.add_argument("--password", default=os.environ.get("PENDANT_PASSWORD"),
-                   help="browsers must sign in with this password (env PENDANT_PASSWORD)")
-    p.add_argument("--presenter-password", default=os.environ.get("PENDANT_PRESENTER_PASSWORD"),
-                   help="with --shared: only who signs in with this password drives, everyone else watches "
-                   "(env PENDANT_PRESENTER_PASSWORD)")
+    p.add_argument(
+        "--password",
+        default=os.environ.get("PENDANT_PASSWORD"),
+        help="browsers must sign in with this password (env PENDANT_PASSWORD)",
+    )
+    p.add_argument(
+        "--presenter-password",
+        default=os.environ.get("PENDANT_PRESENTER_PASSWORD"),
+        help="with --shared: only who signs in with this password drives, everyone else watches "
+        "(env PENDANT_PRESENTER_PASSWORD)",
+    )
     p.set_defaults(run=run)
 
 
@@ -37,9 +47,16 @@ def run(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     try:
-        server = PendantServer(args.paths or None, host=args.host, port=args.port, shared=args.shared,
-                               lang=args.lang, default=args.robot, password=args.password,
-                               presenter_password=args.presenter_password)
+        server = PendantServer(
+            args.paths or None,
+            host=args.host,
+            port=args.port,
+            shared=args.shared,
+            lang=args.lang,
+            default=args.robot,
+            password=args.password,
+            presenter_password=args.presenter_password,
+        )
     except ValueError as e:
         print(f"pendant serve: {e}", file=sys.stderr)
         return 2

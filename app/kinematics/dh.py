@@ -126,10 +126,10 @@ def _rebuild(robot: Robot, table: DHTable, base: Array, tool: Array) -> Robot:
 
 def dh_rows(
     convention: str,
-    theta: Sequence[float],
-    d: Sequence[float],
-    a: Sequence[float],
-    alpha: Sequence[float],
+    theta: Sequence[float] | Array,
+    d: Sequence[float] | Array,
+    a: Sequence[float] | Array,
+    alpha: Sequence[float] | Array,
     kinds: Sequence[str] | None = None,
     offsets: Sequence[float] | None = None,
 ) -> DHTable:

@@ -145,7 +145,7 @@ def _start(M: np.ndarray, dtype: type) -> list[Entry]:
 
 
 def _values(c: CompiledChain, q: np.ndarray, i: int, dtype: type) -> np.ndarray:
-    v = q[:, c.src[i]].astype(dtype, copy=False)
+    v: np.ndarray = q[:, c.src[i]].astype(dtype, copy=False)
     if c.mult[i] != 1.0:
         v = v * dtype(c.mult[i])
     if c.add[i] != 0.0:
@@ -165,9 +165,7 @@ def _chunk(c: CompiledChain, q: np.ndarray, dtype: type, positions: bool) -> lis
         T = _link(c, T, int(i), q, dtype)
     tool = c.tool.astype(dtype).astype(np.float64)
     if positions:
-        return [
-            _lin([(T[4 * r + k], float(tool[k, 3])) for k in range(3)], T[4 * r + 3]) for r in range(3)
-        ]
+        return [_lin([(T[4 * r + k], float(tool[k, 3])) for k in range(3)], T[4 * r + 3]) for r in range(3)]
     return _mul_const(T, tool[:3])
 
 
@@ -186,7 +184,7 @@ def _batch(c: CompiledChain, q: np.ndarray, dtype: type, positions: bool) -> NDA
     k = 3 if positions else 12
     buf = np.empty((k, min(N, step)), dtype=dtype)
     if positions:
-        out = np.empty((N, 3), dtype=dtype)
+        out: np.ndarray = np.empty((N, 3), dtype=dtype)
         flat = out
     else:
         out = np.zeros((N, 4, 4), dtype=dtype)

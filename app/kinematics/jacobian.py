@@ -61,9 +61,7 @@ def _task_jacobian(robot: Robot, q: ArrayLike, mask: ArrayLike | None, translati
     return J[rows]
 
 
-def manipulability(
-    robot: Robot, q: ArrayLike, mask: ArrayLike | None = None, translational: bool = False
-) -> float:
+def manipulability(robot: Robot, q: ArrayLike, mask: ArrayLike | None = None, translational: bool = False) -> float:
     """Yoshikawa's measure √det(J_t J_tᵀ) over the task rows J_t the robot controls; q (n,).
 
     mask: six weights (default: robot.task_mask, the file's ik_mask or the derived one). The full 6 × n Jacobian of

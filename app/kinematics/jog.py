@@ -131,7 +131,9 @@ def manipulability_ratio(robot: Robot, q: ArrayLike) -> float:
     return manipulability(robot, q) / _reference(robot)
 
 
-def follow(robot: Robot, T_target: ArrayLike, q: ArrayLike, mask: ArrayLike | None = None, tol: float = 1e-9) -> JogResult:
+def follow(
+    robot: Robot, T_target: ArrayLike, q: ArrayLike, mask: ArrayLike | None = None, tol: float = 1e-9
+) -> JogResult:
     """Move towards a target pose (a drag of the tool gizmo): IK warm-started at q, a few restarts near q only.
 
     On failure q is IK's nearest configuration when it lies within the limits, so the arm stays as close as it gets.
@@ -152,7 +154,9 @@ def cartesian_step(
     q = np.asarray(q, dtype=np.float64)
     before = manipulability_ratio(robot, q)
     if not movable(robot, q, frame, axis, mask):
-        return JogResult(q, False, "not_movable", f"{axis} cannot be jogged: this robot does not control that direction", before)
+        return JogResult(
+            q, False, "not_movable", f"{axis} cannot be jogged: this robot does not control that direction", before
+        )
     res = ik(robot, jog_target(robot, q, frame, axis, amount), q0=q, mask=mask, restarts=0)
     assert isinstance(res, IKResult)
     if not res.success:

@@ -3,7 +3,8 @@
 Every function is vectorised: an angle may be a float or an array of shape (N,), a matrix (3, 3)/(4, 4) or
 (N, 3, 3)/(N, 4, 4). Angles are radians, lengths metres. Quaternions are always ordered w, x, y, z.
 
-RPY follows URDF and spatialmath's default: roll, pitch, yaw about the fixed x, y, z axes, R = Rz(yaw) · Ry(pitch) · Rx(roll).
+RPY follows URDF and spatialmath's default: roll, pitch, yaw about the fixed x, y, z axes,
+R = Rz(yaw) · Ry(pitch) · Rx(roll).
 """
 
 from __future__ import annotations
@@ -148,7 +149,9 @@ def matrix_to_quat(R: ArrayLike) -> Array:
 
 
 def rotation_log(R: ArrayLike) -> Array:
-    """Axis-angle vector ω (3,)/(N, 3) [rad] with exp([ω]×) = R, |ω| in [0, π]; via the quaternion (stable near 0 and π)."""
+    """Axis-angle vector ω (3,)/(N, 3) [rad] with exp([ω]×) = R, |ω| in [0, π].
+
+    Computed via the quaternion, which stays accurate near 0 and π."""
     q = matrix_to_quat(R)
     v = q[..., 1:]
     sin_half = np.linalg.norm(v, axis=-1)

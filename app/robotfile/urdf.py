@@ -278,8 +278,14 @@ def _write_link_pair(out: _Xml, parent: str, child: str, T: Array) -> None:
     _write_origin(out, 2, T)
 
 
-MATERIAL = {"base": "pendant_base", "joint": "pendant_joint", "slider": "pendant_joint", "link": "pendant_link",
-            "rail": "pendant_link", "tool": "pendant_tool"}
+MATERIAL = {
+    "base": "pendant_base",
+    "joint": "pendant_joint",
+    "slider": "pendant_joint",
+    "link": "pendant_link",
+    "rail": "pendant_link",
+    "tool": "pendant_tool",
+}
 
 
 def _write_shape(out: _Xml, tag: str, s: Shape) -> None:

@@ -7,6 +7,8 @@ languages (a dot as decimal separator).
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from app.robotfile import errors
 
 from .locale import en, zh, zh_errors
@@ -57,7 +59,7 @@ def translate_error(error: errors.RobotFileError, lang: str) -> str:
 class Translator:
     """A bound `t` for one language, recording every key it was asked for (the catalogue-coverage test reads it)."""
 
-    used: set[str] = set()  # shared on purpose: the coverage test walks all sessions
+    used: ClassVar[set[str]] = set()  # shared on purpose: the coverage test walks all sessions
 
     def __init__(self, lang: str) -> None:
         self.lang = check_language(lang)

@@ -128,14 +128,18 @@ class SceneView:
         api.set_up_direction((float(up[0]), float(up[1]), float(up[2])))
         self.world = api.add_frame(f"{root}/world", axes_length=0.15 * size, axes_radius=0.006 * size)
         self.grid = api.add_grid(
-            f"{root}/grid", width=2 * size, height=2 * size, cell_size=_nice(size / 10), section_size=_nice(size / 2),
-            plane="xy"
+            f"{root}/grid",
+            width=2 * size,
+            height=2 * size,
+            cell_size=_nice(size / 10),
+            section_size=_nice(size / 2),
+            plane="xy",
         )
         for k, body in enumerate(scene.bodies):
             api.add_box(
                 f"{root}/bodies/{k}",
                 color=_rgb(body.color),
-                dimensions=tuple(float(x) for x in body.size),
+                dimensions=(float(body.size[0]), float(body.size[1]), float(body.size[2])),
                 opacity=float(body.opacity) if body.opacity < 1 else None,
                 position=body.T[:3, 3],
                 wxyz=matrix_to_quat(body.T),
@@ -158,8 +162,14 @@ class SceneView:
             api.add_frame(node[k], show_axes=False, axes_length=6 * r, axes_radius=0.3 * r) for k in range(nj + 1)
         ]
         tool = api.add_frame(node[nj + 1], show_axes=True, axes_length=6 * r, axes_radius=0.3 * r)
-        colors = {"base": JOINT_GREY, "joint": _darker(color), "rail": JOINT_GREY, "slider": _darker(color),
-                  "link": color, "tool": JOINT_GREY}
+        colors = {
+            "base": JOINT_GREY,
+            "joint": _darker(color),
+            "rail": JOINT_GREY,
+            "slider": _darker(color),
+            "link": color,
+            "tool": JOINT_GREY,
+        }
         if robot.source is not None and robot.source.lower().endswith(".urdf"):
             # a URDF draws its own <visual> meshes; the kinematic primitives would hide them
             for k, (frame, mesh, rgb) in enumerate(urdf_meshes(robot, self.mesh_root)):
@@ -187,15 +197,20 @@ class SceneView:
             short = "S" if other_conv == "standard" else "M"  # frames of the other convention: S1 … or M1 …
             for k in range(nj + 2):
                 nodes.dh_frames.append(
-                    api.add_frame(f"{base}/dh/{k}", show_axes=True, axes_length=4 * r, axes_radius=0.15 * r,
-                                  visible=False, origin_color=(255, 0, 255))
+                    api.add_frame(
+                        f"{base}/dh/{k}",
+                        show_axes=True,
+                        axes_length=4 * r,
+                        axes_radius=0.15 * r,
+                        visible=False,
+                        origin_color=(255, 0, 255),
+                    )
                 )
                 if 1 <= k <= nj:
                     api.add_label(f"{base}/dh/{k}/label", f"{short}{k}", font_screen_scale=0.8)
             for k in range(nj):
                 nodes.dh_labels.append(
-                    api.add_label(f"{node[k + 1]}/dh", dh_label(robot, k, self.tr), visible=False,
-                                  anchor="bottom-left")
+                    api.add_label(f"{node[k + 1]}/dh", dh_label(robot, k, self.tr), visible=False, anchor="bottom-left")
                 )
         return nodes
 

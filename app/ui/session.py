@@ -99,9 +99,9 @@ class Session:
         pts += [b.T[:3, 3][None] for b in snap.scene.bodies]
         eye, center = camera_for(np.concatenate(pts), snap.scene.up, self.view.size)
         cam = self.client.camera
-        cam.up_direction = tuple(float(x) for x in snap.scene.up)
-        cam.position = tuple(float(x) for x in eye)
-        cam.look_at = tuple(float(x) for x in center)
+        cam.up_direction = np.asarray(snap.scene.up, dtype=np.float64)
+        cam.position = np.asarray(eye, dtype=np.float64)
+        cam.look_at = np.asarray(center, dtype=np.float64)
 
     def set_language(self, lang: str) -> None:
         """Switch this tab's language; the robot state is untouched."""

@@ -66,21 +66,33 @@ class WireClient:
         """What a browser sends while the user drags a transform gizmo (start, one update, end)."""
         owner = self.nodes.get(name, {}).get("owner", "")
         self.send({"type": "TransformControlsDragStartMessage", "name": name, "owner": owner})
-        self.send({"type": "TransformControlsUpdateMessage", "name": name, "wxyz": tuple(map(float, wxyz)),
-                   "position": tuple(map(float, position)), "owner": owner})
+        self.send(
+            {
+                "type": "TransformControlsUpdateMessage",
+                "name": name,
+                "wxyz": tuple(map(float, wxyz)),
+                "position": tuple(map(float, position)),
+                "owner": owner,
+            }
+        )
         self.send({"type": "TransformControlsDragEndMessage", "name": name, "owner": owner})
 
     def click(self, uuid: str, value: Any = None) -> None:
         """A button (or button-group option) press."""
-        self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value if value is not None else True}})
+        self.send(
+            {"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value if value is not None else True}}
+        )
 
     # --- reading ----------------------------------------------------------------------------------------------
     def find_gui(self, label_prefix: str, kind: str | None = None) -> str:
         """uuid of the GUI component labelled exactly label_prefix, else of the first whose label starts with it;
         folders are skipped, and kind (e.g. "GuiButtonMessage") narrows the search to one widget type."""
         with self._cond:
-            items = [(u, p) for u, p in self.gui.items()
-                     if p.get("type") != "GuiFolderMessage" and (kind is None or p.get("type") == kind)]
+            items = [
+                (u, p)
+                for u, p in self.gui.items()
+                if p.get("type") != "GuiFolderMessage" and (kind is None or p.get("type") == kind)
+            ]
             for uuid, props in items:
                 if props.get("label") == label_prefix:
                     return uuid
@@ -118,14 +130,26 @@ class WireClient:
 
     async def _main(self) -> None:
         proto = websockets.Subprotocol(f"viser-v{viser.__version__}")
-        async with websockets.connect(self.url, subprotocols=[proto], max_size=None, compression=None,
-                                      close_timeout=1) as ws:
+        async with websockets.connect(
+            self.url, subprotocols=[proto], max_size=None, compression=None, close_timeout=1
+        ) as ws:
             self._ws = ws
-            await ws.send(msgspec.msgpack.encode({
-                "type": "ViewerCameraMessage", "wxyz": (1.0, 0.0, 0.0, 0.0), "position": (3.0, 3.0, 3.0),
-                "fov": 1.0, "near": 0.01, "far": 100.0, "image_height": 480, "image_width": 640,
-                "look_at": (0.0, 0.0, 0.0), "up_direction": (0.0, 0.0, 1.0),
-            }))
+            await ws.send(
+                msgspec.msgpack.encode(
+                    {
+                        "type": "ViewerCameraMessage",
+                        "wxyz": (1.0, 0.0, 0.0, 0.0),
+                        "position": (3.0, 3.0, 3.0),
+                        "fov": 1.0,
+                        "near": 0.01,
+                        "far": 100.0,
+                        "image_height": 480,
+                        "image_width": 640,
+                        "look_at": (0.0, 0.0, 0.0),
+                        "up_direction": (0.0, 0.0, 1.0),
+                    }
+                )
+            )
             self._ready.set()
             dctx = zstandard.ZstdDecompressor()
             try:
@@ -171,8 +195,11 @@ class WireClient:
                 elif kind == "RemoveSceneNodeMessage":
                     self.point_clouds.pop(m["name"], None)
                 elif kind == "FileTransferStartDownload":
-                    self._transfers[m["transfer_uuid"]] = {"filename": m["filename"], "count": m["part_count"],
-                                                           "parts": {}}
+                    self._transfers[m["transfer_uuid"]] = {
+                        "filename": m["filename"],
+                        "count": m["part_count"],
+                        "parts": {},
+                    }
                 elif kind == "FileTransferPart" and m.get("transfer_uuid") in self._transfers:
                     t = self._transfers[m["transfer_uuid"]]
                     t["parts"][m["part_index"]] = bytes(m["content"])

@@ -28,7 +28,8 @@ def test_planar_two_link_hand_derived(convention: str) -> None:
     for q1, q2 in [(0.0, 0.0), (0.3, -1.1), (2.5, 0.7)]:
         T = fk(r, [q1, q2])
         np.testing.assert_allclose(
-            T[:3, 3], [0.4 * math.cos(q1) + 0.25 * math.cos(q1 + q2), 0.4 * math.sin(q1) + 0.25 * math.sin(q1 + q2), 0],
+            T[:3, 3],
+            [0.4 * math.cos(q1) + 0.25 * math.cos(q1 + q2), 0.4 * math.sin(q1) + 0.25 * math.sin(q1 + q2), 0],
             atol=1e-15,
         )
         np.testing.assert_allclose(T[:3, :3], rotz(q1 + q2), atol=1e-15)
@@ -147,8 +148,15 @@ def test_standard_and_modified_tables_of_same_arm_agree() -> None:
 def test_tree_and_mimic() -> None:
     # A gripper: arm joint, then two fingers sliding along ±y, the second mimicking the first (multiplier -1).
     j0 = Joint("shoulder", "revolute", post=transl(0.5, 0, 0))
-    f1 = Joint("left", "prismatic", axis=[0, 1, 0], parent=0, qlim=[0, 0.04])
-    f2 = Joint("right", "prismatic", axis=[0, 1, 0], parent=0, qlim=[-0.04, 0], mimic=Mimic(1, -1.0, 0.0))
+    f1 = Joint("left", "prismatic", axis=np.array([0, 1, 0], dtype=float), parent=0, qlim=np.array([0, 0.04]))
+    f2 = Joint(
+        "right",
+        "prismatic",
+        axis=np.array([0, 1, 0], dtype=float),
+        parent=0,
+        qlim=np.array([-0.04, 0]),
+        mimic=Mimic(1, -1.0, 0.0),
+    )
     r = Robot("gripper", (j0, f1, f2), tip=1)
     assert r.n == 2
     F = fk_frames(r, [math.pi / 2, 0.03])

@@ -28,8 +28,22 @@ def numeric_jacobian(robot: Robot, q: np.ndarray, eps: float = 1e-6) -> np.ndarr
 
 def gripper() -> Robot:
     j0 = Joint("shoulder", "revolute", post=transl(0.5, 0, 0))
-    j1 = Joint("elbow", "revolute", axis=[0, 1, 1], origin=transl(0, 0, 0.1), post=transl(0.3, 0, 0), parent=0)
-    j2 = Joint("wrist", "revolute", axis=[1, 0, 0], parent=1, mimic=Mimic(1, 0.5, 0.1), post=transl(0, 0.2, 0))
+    j1 = Joint(
+        "elbow",
+        "revolute",
+        axis=np.array([0, 1, 1], dtype=float),
+        origin=transl(0, 0, 0.1),
+        post=transl(0.3, 0, 0),
+        parent=0,
+    )
+    j2 = Joint(
+        "wrist",
+        "revolute",
+        axis=np.array([1, 0, 0], dtype=float),
+        parent=1,
+        mimic=Mimic(1, 0.5, 0.1),
+        post=transl(0, 0.2, 0),
+    )
     return Robot("mimic", (j0, j1, j2))
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from app.kinematics import fk
-from app.kinematics.jog import cartesian_step, jog_target, manipulability_ratio, movable
+from app.kinematics.jog import Frame, cartesian_step, jog_target, manipulability_ratio, movable
 from app.kinematics.transforms import rotation_log
 from app.robotfile import load_robot
 
@@ -26,7 +26,7 @@ def scara():
 
 @pytest.mark.parametrize("frame", ["world", "base", "tool"])
 @pytest.mark.parametrize("axis", ["x", "y", "z"])
-def test_linear_step_is_exact(fanuc, frame: str, axis: str) -> None:
+def test_linear_step_is_exact(fanuc, frame: Frame, axis: str) -> None:
     q = fanuc.home
     res = cartesian_step(fanuc, q, frame, axis, 0.01)
     assert res.success, res.reason
@@ -82,7 +82,7 @@ def test_jog_target_world_rotation_keeps_position(fanuc) -> None:
 
 
 @pytest.mark.parametrize("frame", ["world", "base", "tool"])
-def test_movable_axes_equals_movable(scara, fanuc, frame: str) -> None:
+def test_movable_axes_equals_movable(scara, fanuc, frame: Frame) -> None:
     from app.kinematics.jog import AXES, movable_axes
 
     for robot in (scara, fanuc):

@@ -172,7 +172,7 @@ def test_handles_alias_and_link_changes_after_serial_link_warn() -> None:
 
 def test_revolute_theta_is_ignored_with_a_warning() -> None:
     result = import_matlab("L(1) = Link([0.3 0 1 0]);\nr = SerialLink(L);", "t.m")
-    assert result.robots[0].robot.dh.rows[0].theta == 0.0  # type: ignore[union-attr]
+    assert result.robots[0].robot.dh.rows[0].theta == 0.0
     assert any(w.startswith("t.m:1: L(1): theta = 0.3 on a revolute link is ignored") for w in result.warnings)
 
 

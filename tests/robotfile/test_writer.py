@@ -31,7 +31,7 @@ def assert_same_robot(a: Robot, b: Robot, seed: int = 0) -> None:
     assert [r.continuous for r in a.dh.rows] == [r.continuous for r in b.dh.rows]
     np.testing.assert_allclose(a.qlim, b.qlim, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(a.qd_max, b.qd_max, rtol=1e-12)
-    np.testing.assert_allclose(a.home, b.home, rtol=1e-12, atol=1e-15)  # type: ignore[arg-type]
+    np.testing.assert_allclose(a.home, b.home, rtol=1e-12, atol=1e-15)
     assert [k for k, _ in a.poses] == [k for k, _ in b.poses]
     for (_, qa), (_, qb) in zip(a.poses, b.poses, strict=True):
         np.testing.assert_allclose(qa, qb, rtol=1e-12, atol=1e-15)

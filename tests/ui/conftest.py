@@ -15,7 +15,7 @@ from app.ui.wsclient import WireClient
 ROBOTS = Path(__file__).resolve().parents[2] / "robots"
 
 
-def wait_until(predicate, timeout: float = 10.0) -> bool:  # type: ignore[no-untyped-def]
+def wait_until(predicate, timeout: float = 10.0) -> bool:
     """Poll predicate until true (for state that another thread produces)."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -32,8 +32,9 @@ def connect(server: PendantServer) -> tuple[WireClient, Session]:
     assert wait_until(lambda: len(set(server.sessions) - before) == 1), "no session for the new client"
     (cid,) = set(server.sessions) - before
     session = server.sessions[cid]
-    assert client.wait_for(lambda: any(p.get("type") == "GuiSliderMessage" for p in client.gui.values()) or
-                           session.snapshot.scene is None)
+    assert client.wait_for(
+        lambda: any(p.get("type") == "GuiSliderMessage" for p in client.gui.values()) or session.snapshot.scene is None
+    )
     return client, session
 
 

@@ -40,8 +40,7 @@ def test_password_gate_shows_only_sign_in_until_correct() -> None:
         assert not any(str(n).startswith("/pendant") for n in c.nodes)  # no robot drawn
         assert not any(lab.startswith("J1") for lab in labels(c))
         sign_in(c, "wrong")
-        assert c.wait_for(lambda: any("Wrong password" in str(p.get("_markdown", ""))
-                                      for p in c.gui.values()))
+        assert c.wait_for(lambda: any("Wrong password" in str(p.get("_markdown", "")) for p in c.gui.values()))
         assert not s.sessions
         sign_in(c, "s3cret")
         assert wait_until(lambda: len(s.sessions) == 1)

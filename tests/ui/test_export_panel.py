@@ -10,7 +10,7 @@ from app.ui.server import PendantServer
 from .conftest import connect, widget
 
 
-def test_urdf_download_reloads_with_same_fk(server: PendantServer, tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_urdf_download_reloads_with_same_fk(server: PendantServer, tmp_path) -> None:
     import yourdfpy
 
     client, session = connect(server)
@@ -29,8 +29,10 @@ def test_urdf_download_reloads_with_same_fk(server: PendantServer, tmp_path) -> 
 
 def test_matlab_and_python_downloads(server: PendantServer) -> None:
     client, _ = connect(server)
-    for label, name, needle in [("MATLAB Robotics Toolbox (.m)", "SCARA.m", "SerialLink"),
-                                ("robotics-toolbox-python (.py)", "SCARA.py", "DHRobot")]:
+    for label, name, needle in [
+        ("MATLAB Robotics Toolbox (.m)", "SCARA.m", "SerialLink"),
+        ("robotics-toolbox-python (.py)", "SCARA.py", "DHRobot"),
+    ]:
         client.set_gui(widget(client, "Export as"), label)
         client.click(widget(client, "Download export"))
         assert client.wait_for(lambda n=name: n in client.downloads)

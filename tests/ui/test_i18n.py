@@ -97,11 +97,18 @@ def test_chinese_gui_has_no_english_strings(key: str) -> None:
         # user data (file names, robot, joint, pose and waypoint names) and the technical words the Chinese
         # catalogue keeps on purpose (YAML keys such as offset, qlim, home; names such as Craig, Viridis)
         programs = [load_program(p)[0] for p in ROBOTS.glob("*.program.yaml")]
-        user = " ".join([*s.library.keys(), *(n for sr in robots for n, _ in sr.robot.poses),
-                         *(p.name for p in programs), *(w.name for p in programs for w in p.waypoints)])
+        user = " ".join(
+            [
+                *s.library.keys(),
+                *(n for sr in robots for n, _ in sr.robot.poses),
+                *(p.name for p in programs),
+                *(w.name for p in programs for w in p.waypoints),
+            ]
+        )
         allowed |= {w.lower() for w in re.findall(r"[A-Za-z]+", user)} | {"english", "program"}
-        allowed |= {w.lower() for v in [*zh.MESSAGES.values(), *zh_errors.ERRORS.values()]
-                    for w in re.findall(r"[A-Za-z]+", v)}
+        allowed |= {
+            w.lower() for v in [*zh.MESSAGES.values(), *zh_errors.ERRORS.values()] for w in re.findall(r"[A-Za-z]+", v)
+        }
         words = english_words() - allowed
         leaks = []
         for text in gui_strings(client):

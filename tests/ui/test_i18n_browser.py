@@ -17,7 +17,7 @@ from .conftest import ROBOTS
 pytestmark = pytest.mark.browser
 
 
-def glyph_image(page, text: str) -> np.ndarray:  # type: ignore[no-untyped-def]
+def glyph_image(page, text: str) -> np.ndarray:
     """A screenshot of `text` in a span of its own, as an array."""
     import imageio.v3 as iio
 
@@ -25,7 +25,8 @@ def glyph_image(page, text: str) -> np.ndarray:  # type: ignore[no-untyped-def]
         """(text) => {
             let el = document.getElementById('glyph-probe');
             if (!el) { el = document.createElement('span'); el.id = 'glyph-probe';
-                       el.style.cssText = 'position:fixed;left:10px;top:10px;font-size:48px;background:#fff;color:#000;z-index:99999';
+                       el.style.cssText = 'position:fixed;left:10px;top:10px;font-size:48px;'
+                                        + 'background:#fff;color:#000;z-index:99999';
                        document.body.appendChild(el); }
             el.textContent = text; }""",
         text,
@@ -44,8 +45,9 @@ def test_chinese_screenshot_renders_cjk(tmp_path: Path) -> None:
             # Without a CJK font every character is the same "missing glyph" box: two different Chinese words
             # then render identically, like characters from a private-use plane that no font covers.
             a, b = glyph_image(page, "示教器"), glyph_image(page, "机器人")
-            missing1, missing2 = glyph_image(page, "\U000f0001\U000f0002\U000f0003"), glyph_image(
-                page, "\U000f0004\U000f0005\U000f0006"
+            missing1, missing2 = (
+                glyph_image(page, "\U000f0001\U000f0002\U000f0003"),
+                glyph_image(page, "\U000f0004\U000f0005\U000f0006"),
             )
             assert a.shape == b.shape and missing1.shape == missing2.shape
             assert np.array_equal(missing1, missing2)  # the probe itself: no font, identical boxes

@@ -11,7 +11,7 @@ from app.ui.server import PendantServer
 from .conftest import connect, wait_until
 
 
-def jog_panel(session):  # type: ignore[no-untyped-def]
+def jog_panel(session):
     return next(p for p in session.panels if type(p).__name__ == "JogPanel")
 
 

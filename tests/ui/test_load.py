@@ -30,7 +30,7 @@ def bench(name: str) -> ModuleType:
 
 def test_every_client_follows_its_own_slider(server: PendantServer) -> None:
     load = bench("load_test")
-    sr = server.library.get("scara.yaml").scene.robots[0]  # type: ignore[union-attr]
+    sr = server.library.get("scara.yaml").scene.robots[0]
     result = load.drive(server.port, sr.robot, np.array(sr.q, dtype=np.float64), clients=10, seconds=3.0, hz=10.0)
     assert len(result.clients) == 10
     for c in result.clients:

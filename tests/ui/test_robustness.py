@@ -42,7 +42,7 @@ def tool_node(session: Session) -> str:
 
 def follows(client: WireClient, session: Session, deg: float) -> bool:
     """Move J1 to deg over the wire; True when this client's tool frame arrives at fk of it."""
-    robot = session.snapshot.scene.robots[0].robot  # type: ignore[union-attr]
+    robot = session.snapshot.scene.robots[0].robot
     q = session.state.snapshot().q[0].copy()
     q[0] = math.radians(deg)
     target = fk(robot, q)[:3, 3]

@@ -18,7 +18,7 @@ from .conftest import ROBOTS, wait_until
 pytestmark = pytest.mark.browser
 
 
-def readout_xyz(page) -> list[float]:  # type: ignore[no-untyped-def]
+def readout_xyz(page) -> list[float]:
     """The tool position in file units as the readout table shows it."""
     row = page.locator("tr", has_text="xyz [mm]").first
     text = row.locator("td").nth(1).inner_text()

@@ -17,7 +17,7 @@ from app.ui.server import PendantServer
 from .conftest import ROBOTS, connect, wait_until
 
 
-def tool_position(session) -> np.ndarray:  # type: ignore[no-untyped-def]
+def tool_position(session) -> np.ndarray:
     assert session.view is not None
     return session.view.tool_pose(0)[0]
 
@@ -59,8 +59,11 @@ def test_out_of_range_and_nan_are_refused(server: PendantServer) -> None:
     client.set_gui(uuid, float("nan"))
     client.set_gui(uuid, "not a number")
     # the prismatic joint: below its lower limit 0 mm
-    uuid4 = next(u for u, p in client.gui.items() if str(p.get("label", "")).startswith("q4") or
-                 str(p.get("label", "")).startswith("J4"))
+    uuid4 = next(
+        u
+        for u, p in client.gui.items()
+        if str(p.get("label", "")).startswith("q4") or str(p.get("label", "")).startswith("J4")
+    )
     client.set_gui(uuid4, -50.0)
     assert wait_until(lambda: session.state.snapshot().q[0][3] == 0.0)
     q = session.state.snapshot().q[0]
@@ -94,8 +97,11 @@ def test_home_zero_random(server: PendantServer) -> None:
         uuid = client.find_gui("Pose")
         client.click(uuid, label)
         if check is not None:
-            assert wait_until(lambda c=check: np.allclose(session.state.snapshot().q[0], np.clip(
-                c, robot.qlim[:, 0], robot.qlim[:, 1])))
+            assert wait_until(
+                lambda c=check: np.allclose(
+                    session.state.snapshot().q[0], np.clip(c, robot.qlim[:, 0], robot.qlim[:, 1])
+                )
+            )
         else:
             assert wait_until(lambda: not np.allclose(session.state.snapshot().q[0], robot.home))
             rng_q.append(session.state.snapshot().q[0])
@@ -114,7 +120,9 @@ def test_two_clients_are_independent(server: PendantServer) -> None:
     assert wait_until(lambda: abs(sb.state.snapshot().q[0][0] - math.radians(-60)) < 1e-12)
     robot = sa.snapshot.scene.robots[0].robot
     for s in (sa, sb):  # each tab's drawn tool follows its own state (rendering finishes just after the state changes)
-        assert wait_until(lambda s=s: np.allclose(tool_position(s), fk(robot, s.state.snapshot().q[0])[:3, 3], atol=1e-6))
+        assert wait_until(
+            lambda s=s: np.allclose(tool_position(s), fk(robot, s.state.snapshot().q[0])[:3, 3], atol=1e-6)
+        )
     assert not np.allclose(tool_position(sa), tool_position(sb))
     a.close()
     b.close()
@@ -135,7 +143,9 @@ def test_shared_mode_keeps_tabs_in_step(shared_server: PendantServer) -> None:
 
 def test_broken_file_is_listed_with_its_error(tmp_path: Path) -> None:
     shutil.copy(ROBOTS / "scara.yaml", tmp_path / "scara.yaml")
-    (tmp_path / "broken.yaml").write_text("name: broken\njoints:\n  - {type: revolute, d: 0, a: 1, alpha: 0, bogus: 1}\n")
+    (tmp_path / "broken.yaml").write_text(
+        "name: broken\njoints:\n  - {type: revolute, d: 0, a: 1, alpha: 0, bogus: 1}\n"
+    )
     s = PendantServer([tmp_path], port=0, watch=False)
     try:
         entry = s.library.get("broken.yaml")
@@ -145,6 +155,7 @@ def test_broken_file_is_listed_with_its_error(tmp_path: Path) -> None:
         uuid = client.find_gui("Robot file")
         client.set_gui(uuid, "broken.yaml (does not load)")
         assert wait_until(lambda: session.state.snapshot().key == "broken.yaml")
+
         def shows_error() -> bool:
             picker = session.panel(PickerPanel)
             return picker.error.visible and "bogus" in picker.error.content

@@ -213,8 +213,7 @@ MESSAGES: dict[str, str] = {
     "builder.modified": "改进",
     "builder.convention": "DH 约定",
     "builder.convention_hint": (
-        "表的读法：标准 DH（远端）或改进 DH（Craig，近端）。"
-        "同样的数值换一种约定是另一台机械臂；“转换”保持机械臂不变"
+        "表的读法：标准 DH（远端）或改进 DH（Craig，近端）。同样的数值换一种约定是另一台机械臂；“转换”保持机械臂不变"
     ),
     "builder.length_unit": "长度单位",
     "builder.angle_unit": "角度单位",

@@ -62,7 +62,7 @@ ERRORS: dict[str, str] = {
     "urdf_xacro": "这是 xacro 文件；请先展开：xacro {name} > robot.urdf",
     "urdf_root": "根元素必须是 <robot>，实际为 <{tag}>",
     "urdf_missing_attr": "缺少属性 '{attr}'",
-    "urdf_numbers": "{attr}=\"{text}\"：应为 {count} 个有限数值",
+    "urdf_numbers": '{attr}="{text}"：应为 {count} 个有限数值',
     "urdf_geometry": "应有一个几何体：box、cylinder、sphere 或 mesh",
     "urdf_joint_type": "不支持类型 '{type}'；应为 revolute、continuous、prismatic 或 fixed",
     "urdf_missing_element": "缺少 <{what}>",

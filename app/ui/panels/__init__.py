@@ -19,8 +19,19 @@ from .workspace import WorkspacePanel
 
 # Order of the folders in the control panel (ScriptPanel shows only for a Python script's scene, app.show).
 PANELS: tuple[type[Panel], ...] = (
-    AccessPanel, PickerPanel, ScriptPanel, TeachPanel, ReadoutPanel, JogPanel, ViewPanel, ProgramPanel, PlaybackPanel,
-    WorkspacePanel, BuilderPanel, MatlabImportPanel, ExportPanel,
+    AccessPanel,
+    PickerPanel,
+    ScriptPanel,
+    TeachPanel,
+    ReadoutPanel,
+    JogPanel,
+    ViewPanel,
+    ProgramPanel,
+    PlaybackPanel,
+    WorkspacePanel,
+    BuilderPanel,
+    MatlabImportPanel,
+    ExportPanel,
 )
 
 __all__ = ["PANELS", "Panel"]

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from ..state import Snapshot
 
 if TYPE_CHECKING:
     from ..session import Session
+
+K = TypeVar("K")
 
 
 class Panel:
@@ -40,6 +43,6 @@ def finite_in(value: Any, lo: float, hi: float) -> float | None:
     return min(max(v, lo), hi)
 
 
-def option_key(label: Any, options: dict[str, str]) -> str | None:
+def option_key(label: Any, options: Mapping[str, K]) -> K | None:
     """The stable key of a dropdown label, or None when the label is not one we offered (options: label -> key)."""
     return options.get(label) if isinstance(label, str) else None

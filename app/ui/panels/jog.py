@@ -49,8 +49,9 @@ class JogPanel(Panel):
             self.frame.on_update(lambda e: self.session.render())
             self.lin_step = gui.add_dropdown(tr("jog.linear_step"), LINEAR_STEPS_MM, initial_value="1")
             self.ang_step = gui.add_dropdown(tr("jog.angular_step"), ANGULAR_STEPS_DEG, initial_value="1")
-            self.speed = gui.add_slider(tr("jog.speed"), min=1, max=100, step=1, initial_value=25,
-                                        hint=tr("jog.speed_hint"))
+            self.speed = gui.add_slider(
+                tr("jog.speed"), min=1, max=100, step=1, initial_value=25, hint=tr("jog.speed_hint")
+            )
             self.axis_buttons: dict[str, viser.GuiButtonGroupHandle] = {}
             for axis, label in zip(AXES, AXIS_LABELS):
                 b = gui.add_button_group(label, ["−", "+"])
@@ -190,8 +191,10 @@ class JogPanel(Panel):
     def _fill_target(self) -> None:
         robot = self.robots[self.index]
         T = fk(robot, self._q())
-        self.target_xyz.value = tuple(float(x) for x in (T[:3, 3] / robot.units.length_scale).round(3))
-        self.target_rpy.value = tuple(float(x) for x in np.degrees(matrix_to_rpy(T)).round(3))
+        x, y, z = (float(v) for v in (T[:3, 3] / robot.units.length_scale).round(3))
+        r, p, w = (float(v) for v in np.degrees(matrix_to_rpy(T)).round(3))
+        self.target_xyz.value = (x, y, z)
+        self.target_rpy.value = (r, p, w)
 
     def _target(self) -> np.ndarray | None:
         robot = self.robots[self.index]
@@ -199,8 +202,9 @@ class JogPanel(Panel):
         rpy = [finite_in(v, -360, 360) for v in self.target_rpy.value]
         if any(v is None for v in (*xyz, *rpy)) or len(xyz) != 3 or len(rpy) != 3:
             return None
-        return homogeneous(rpy_to_matrix(np.radians(np.array(rpy, dtype=float))),
-                           np.array(xyz, dtype=float) * robot.units.length_scale)
+        return homogeneous(
+            rpy_to_matrix(np.radians(np.array(rpy, dtype=float))), np.array(xyz, dtype=float) * robot.units.length_scale
+        )
 
     def _solve(self) -> None:
         T = self._target()
@@ -212,6 +216,7 @@ class JogPanel(Panel):
         self.solutions = ik_solutions(robot, T, q_current=q)
         if not self.solutions:
             res = ik(robot, T, q0=q)
+            assert isinstance(res, IKResult)
             self.solution_pick.options = [self.tr("jog.none")]
             self._apply("unreachable", res.reason, None)
             return
@@ -229,7 +234,8 @@ class JogPanel(Panel):
             self._solve()
             if not self.solutions:
                 return
-        k = option_key(self.solution_pick.value, getattr(self, "solution_labels", {}))
+        labels: dict[str, int] = getattr(self, "solution_labels", {})
+        k = option_key(self.solution_pick.value, labels)
         self._apply("", "", self.solutions[k if k is not None else 0].q)
 
     # --- refresh ----------------------------------------------------------------------------------------------------
@@ -241,7 +247,7 @@ class JogPanel(Panel):
         # viser cannot disable a button group: axes the mask cannot move are hidden and named in the status instead
         fixed = []
         allowed = movable_axes(robot, q, frame)  # type: ignore[arg-type]
-        for (axis, b), label, ok in zip(self.axis_buttons.items(), AXIS_LABELS, allowed):
+        for b, label, ok in zip(self.axis_buttons.values(), AXIS_LABELS, allowed):
             if b.visible != ok:
                 b.visible = ok
             if not ok:

@@ -11,8 +11,6 @@ import threading
 import zipfile
 from pathlib import Path
 
-import viser
-
 from app.robotfile.draft import robot_file_name
 from app.robotfile.errors import RobotFileError
 from app.robotfile.matlab import ImportResult, import_matlab
@@ -58,8 +56,9 @@ class MatlabImportPanel(Panel):
                 self.result = import_matlab(text, source="pasted.m")
             except RobotFileError as e:
                 self.result = None
-                self.report.content = "**" + self.tr("matlab.failed") + "**\n\n```\n" + translate_error(
-                    e, self.tr.lang) + "\n```"
+                self.report.content = (
+                    "**" + self.tr("matlab.failed") + "**\n\n```\n" + translate_error(e, self.tr.lang) + "\n```"
+                )
             else:
                 self.report.content = self._summary(self.result)
             ok = self.result is not None and bool(self.result.robots)
@@ -68,12 +67,18 @@ class MatlabImportPanel(Panel):
 
     def _summary(self, r: ImportResult) -> str:
         tr = self.tr
-        lines = [f"**{tr('matlab.found', count=len(r.robots))}** " + ", ".join(
-            f"`{html.escape(x.label)}` ({x.robot.n})" for x in r.robots), "", html.escape(r.units_note)]
+        lines = [
+            f"**{tr('matlab.found', count=len(r.robots))}** "
+            + ", ".join(f"`{html.escape(x.label)}` ({x.robot.n})" for x in r.robots),
+            "",
+            html.escape(r.units_note),
+        ]
         if r.skipped:
             lines += ["", tr("matlab.skipped", count=len(r.skipped))]
-            lines += [f"- {s.line}: `{html.escape(s.text[:60])}` — {html.escape(s.reason)}"
-                      for s in r.skipped[:MAX_SKIPPED_SHOWN]]
+            lines += [
+                f"- {s.line}: `{html.escape(s.text[:60])}` — {html.escape(s.reason)}"
+                for s in r.skipped[:MAX_SKIPPED_SHOWN]
+            ]
         if r.warnings:
             lines += ["", tr("matlab.warnings")] + [f"- {html.escape(w)}" for w in r.warnings]
         return "\n".join(lines)
@@ -125,4 +130,3 @@ class MatlabImportPanel(Panel):
             for name, text in files:
                 z.writestr(name, text)
         self.session.client.send_file_download(files[0][0].replace(".yaml", ".zip"), buf.getvalue())
-

@@ -14,7 +14,7 @@ from .base import Panel, option_key
 from .builder import BUILDER_KEY
 
 
-def error_text(tr, error: Exception) -> str:  # type: ignore[no-untyped-def]
+def error_text(tr, error: Exception) -> str:
     """An error for display: a robot-file error in the tab's language (translated from its code and parameters,
     keeping the file:line:key part), any other error as its own text."""
     if isinstance(error, RobotFileError):
@@ -36,14 +36,16 @@ class PickerPanel(Panel):
         current = next((lab for lab, k in self.options.items() if k == snap.key), labels[0])
         self.folder = gui.add_folder(tr("picker.title"))
         with self.folder:
-            self.dropdown = gui.add_dropdown(tr("picker.robot"), labels, initial_value=current,
-                                             hint=tr("picker.robot_hint"))
+            self.dropdown = gui.add_dropdown(
+                tr("picker.robot"), labels, initial_value=current, hint=tr("picker.robot_hint")
+            )
             self.dropdown.on_update(self._on_pick)
             self.error = gui.add_markdown("", visible=False)
             lang_labels = list(LANGUAGE_NAMES.values())
             self.lang_options = {name: code for code, name in LANGUAGE_NAMES.items()}
-            self.language = gui.add_dropdown(tr("picker.language"), lang_labels,
-                                             initial_value=LANGUAGE_NAMES[self.tr.lang])
+            self.language = gui.add_dropdown(
+                tr("picker.language"), lang_labels, initial_value=LANGUAGE_NAMES[self.tr.lang]
+            )
             self.language.on_update(self._on_language)
 
     def _on_pick(self, event: viser.GuiEvent) -> None:
@@ -70,8 +72,13 @@ class PickerPanel(Panel):
         if current is not None and self.dropdown.value != current:
             self.dropdown.value = current
         if snap.error is not None:
-            self.error.content = "**" + html.escape(self.tr("picker.error")) + "**\n\n```\n" + error_text(
-                self.tr, snap.error).replace("```", "'''") + "\n```"
+            self.error.content = (
+                "**"
+                + html.escape(self.tr("picker.error"))
+                + "**\n\n```\n"
+                + error_text(self.tr, snap.error).replace("```", "'''")
+                + "\n```"
+            )
             self.error.visible = True
         else:
             self.error.visible = False

@@ -66,18 +66,20 @@ class ReadoutPanel(Panel):
             w, c = task_measures(robot, q)
             mask = "".join(ax if m else "·" for ax, m in zip(("x", "y", "z", "rx", "ry", "rz"), robot.task_mask))
             matrix = "\n".join("  ".join(f"{v:9.4f}" for v in row) for row in T)
-            md.content = "\n".join([
-                f"**{html.escape(robot.name)}** — {tr('readout.tool')}",
-                "",
-                f"| | |\n|---|---|\n| xyz [{L}] | {fmt(p / robot.units.length_scale, 2 if L == 'mm' else 4)} |",
-                *([f"| xyz [m] | {fmt(p, 4)} |"] if L != "m" else []),
-                f"| RPY [°] | {fmt(rpy, 2)} |",
-                f"| quat wxyz | {fmt(tool[3:], 4)} |",
-                f"| q | {fmt(robot.to_file_units(q), 2)} |",
-                f"| {tr('readout.manipulability')} | {w:.4g} |",
-                f"| {tr('readout.condition')} | {'∞' if not np.isfinite(c) else f'{c:.3g}'} |",
-                f"| {tr('readout.task_rows')} | {mask} |",
-                "",
-                "```\n" + matrix + "\n```",
-            ])
+            md.content = "\n".join(
+                [
+                    f"**{html.escape(robot.name)}** — {tr('readout.tool')}",
+                    "",
+                    f"| | |\n|---|---|\n| xyz [{L}] | {fmt(p / robot.units.length_scale, 2 if L == 'mm' else 4)} |",
+                    *([f"| xyz [m] | {fmt(p, 4)} |"] if L != "m" else []),
+                    f"| RPY [°] | {fmt(rpy, 2)} |",
+                    f"| quat wxyz | {fmt(tool[3:], 4)} |",
+                    f"| q | {fmt(robot.to_file_units(q), 2)} |",
+                    f"| {tr('readout.manipulability')} | {w:.4g} |",
+                    f"| {tr('readout.condition')} | {'∞' if not np.isfinite(c) else f'{c:.3g}'} |",
+                    f"| {tr('readout.task_rows')} | {mask} |",
+                    "",
+                    "```\n" + matrix + "\n```",
+                ]
+            )
             cp.content = copy_html(tr("readout.copy"), pose_snippet(robot, q))

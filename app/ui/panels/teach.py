@@ -32,7 +32,9 @@ def near_limits(robot: Robot, q: np.ndarray) -> list[str]:
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     span = hi - lo
     finite = np.isfinite(span)
-    near = finite & ((q - lo <= NEAR_LIMIT * np.where(finite, span, 0)) | (hi - q <= NEAR_LIMIT * np.where(finite, span, 0)))
+    near = finite & (
+        (q - lo <= NEAR_LIMIT * np.where(finite, span, 0)) | (hi - q <= NEAR_LIMIT * np.where(finite, span, 0))
+    )
     return [robot.joint_names[i] for i in np.flatnonzero(near)]
 
 
@@ -84,8 +86,13 @@ class TeachPanel(Panel):
             lo, hi = float(rng[j, 0]), float(rng[j, 1])
             step = 0.1 if joint.is_revolute or robot.units.length != "m" else 0.001
             s = gui.add_slider(
-                f"{joint.name} ({kind}, {unit})", min=lo, max=hi, step=step, marks=((lo, f"{lo:.4g}"), (hi, f"{hi:.4g}")),
-                initial_value=float(np.clip(qf[j], lo, hi)), hint=tr("teach.slider_hint", lo=f"{lo:g}", hi=f"{hi:g}"),
+                f"{joint.name} ({kind}, {unit})",
+                min=lo,
+                max=hi,
+                step=step,
+                marks=((lo, f"{lo:.4g}"), (hi, f"{hi:.4g}")),
+                initial_value=float(np.clip(qf[j], lo, hi)),
+                hint=tr("teach.slider_hint", lo=f"{lo:g}", hi=f"{hi:g}"),
                 disabled=self.session.read_only,
             )
             s.on_update(lambda ev, i=i, j=j: self._on_slider(i, j, ev))

@@ -6,7 +6,6 @@ import dataclasses
 
 import viser
 
-from ..scene import Toggles
 from ..state import Snapshot
 from .base import Panel
 
@@ -19,8 +18,9 @@ class ViewPanel(Panel):
         self.boxes: dict[str, viser.GuiCheckboxHandle] = {}
         with gui.add_folder(tr("view.title"), expand_by_default=False):
             for name in FIELDS:
-                box = gui.add_checkbox(tr(f"view.{name}"), getattr(self.session.toggles, name),
-                                       hint=tr(f"view.{name}_hint"))
+                box = gui.add_checkbox(
+                    tr(f"view.{name}"), getattr(self.session.toggles, name), hint=tr(f"view.{name}_hint")
+                )
                 box.on_update(self._changed)
                 self.boxes[name] = box
 
