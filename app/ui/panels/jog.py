@@ -5,6 +5,7 @@ and the singularity warning. All motion comes from app.kinematics.jog and app.ki
 
 from __future__ import annotations
 
+import asyncio
 import threading
 import time
 
@@ -38,6 +39,7 @@ class JogPanel(Panel):
         self.solutions: list[IKResult] = []
         self.dragging = False
         self._target_pose: np.ndarray | None = None
+        self._release_pending = False
         with gui.add_folder(tr("jog.title")):
             self.robot_options = {sr.name: i for i, sr in enumerate(snap.scene.robots)} if snap.scene else {}
             self.robot_pick: viser.GuiDropdownHandle | None = None
@@ -154,38 +156,44 @@ class JogPanel(Panel):
         self.gizmo.position = T[:3, 3]
         self.gizmo.wxyz = matrix_to_quat(T)
 
-    def _on_gizmo(self, event: viser.TransformControlsEvent) -> None:
-        """Drag start / update / end of the tool gizmo (viser reports all three through on_update)."""
+    async def _on_gizmo(self, event: viser.TransformControlsEvent) -> None:
+        """Drag start / update / end of the tool gizmo (viser reports all three through on_update).
+
+        An async callback runs on viser's event loop in the order the browser sent the events, so the pose is read
+        here, before a later event can change the handle; the solving happens on a worker thread.
+        """
         if self.gizmo is None:
             return
         if event.phase == "start":
             self.dragging = True
             return
         if event.phase == "end":
-            self._on_release()
-            return
-        pos = np.asarray(self.gizmo.position, dtype=np.float64)
-        quat = np.asarray(self.gizmo.wxyz, dtype=np.float64)
-        if pos.shape != (3,) or quat.shape != (4,) or not (np.all(np.isfinite(pos)) and np.all(np.isfinite(quat))):
-            return
-        if np.linalg.norm(quat) < 1e-9:
-            return
-        # Coalesce: remember only the newest target; whoever holds the lock solves until none is left, so the
-        # robot always ends at the last pose the user dragged to.
-        self._target_pose = homogeneous(quat_to_matrix(quat), pos)
-        while self._target_pose is not None and self._busy.acquire(blocking=False):
+            self._release_pending = True
+        else:
+            pos = np.asarray(self.gizmo.position, dtype=np.float64)
+            quat = np.asarray(self.gizmo.wxyz, dtype=np.float64)
+            if pos.shape != (3,) or quat.shape != (4,) or not (np.all(np.isfinite(pos)) and np.all(np.isfinite(quat))):
+                return
+            if np.linalg.norm(quat) < 1e-9:
+                return
+            self._target_pose = homogeneous(quat_to_matrix(quat), pos)
+        await asyncio.get_running_loop().run_in_executor(None, self._drain)
+
+    def _drain(self) -> None:
+        """Solve the newest dragged pose, then (after a release) snap the gizmo back onto the tool. Coalescing:
+        whoever holds the lock works until nothing is pending, so the robot ends at the last pose dragged to."""
+        while (self._target_pose is not None or self._release_pending) and self._busy.acquire(blocking=False):
             try:
                 while self._target_pose is not None:
                     T, self._target_pose = self._target_pose, None
                     res = follow(self.robots[self.index], T, self._q())
                     self._apply(res.code, res.reason, res.q)
+                if self._release_pending:
+                    self._release_pending = False
+                    self.dragging = False
+                    self._place_gizmo()
             finally:
                 self._busy.release()
-
-    def _on_release(self) -> None:
-        """Snap the gizmo back onto the tool (it may have been dragged out of reach)."""
-        self.dragging = False
-        self._place_gizmo()
 
     # --- typed target -----------------------------------------------------------------------------------------------
     def _fill_target(self) -> None:
