@@ -7,6 +7,7 @@ callbacks on a thread pool, so every read and write goes through one lock, and l
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -29,6 +30,7 @@ class Snapshot:
     version: int
     scene_version: int
     origin: object = None  # who made the change (a session), so it can skip echoing its own slider values
+    changed_at: float = 0.0  # time.time() of the change (viser stamps widget updates with the same clock)
 
 
 Listener = Callable[[Snapshot], None]
@@ -44,6 +46,7 @@ class RobotState:
         self._error: Exception | None = None
         self._q: list[np.ndarray] = []
         self._version = 0
+        self._changed_at = time.time()
         self._scene_version = 0
         self._listeners: list[Listener] = []
 
@@ -58,6 +61,7 @@ class RobotState:
                 self._version,
                 self._scene_version,
                 origin,
+                self._changed_at,
             )
 
     # --- writing ------------------------------------------------------------------------------------------------
@@ -89,6 +93,7 @@ class RobotState:
                         qs.append(np.array(r.q, dtype=np.float64))
                 self._q = qs
             self._version += 1
+            self._changed_at = time.time()
             self._scene_version += 1
         self._notify(origin)
 
@@ -97,6 +102,7 @@ class RobotState:
         with self._lock:
             self._error = error
             self._version += 1
+            self._changed_at = time.time()
         self._notify(origin)
 
     def set_q(self, robot: int, q: np.ndarray, origin: object = None) -> None:
@@ -110,6 +116,7 @@ class RobotState:
                 raise ValueError(f"{model.name}: q must be {model.n} finite values")
             self._q[robot] = np.clip(qa, model.qlim[:, 0], model.qlim[:, 1])
             self._version += 1
+            self._changed_at = time.time()
         self._notify(origin)
 
     def set_joint(self, robot: int, joint: int, value: float, relative: bool = False, origin: object = None) -> None:
@@ -128,6 +135,7 @@ class RobotState:
                 return
             self._q[robot] = q
             self._version += 1
+            self._changed_at = time.time()
         self._notify(origin)
 
     def set_all(self, qs: list[np.ndarray], origin: object = None) -> None:
@@ -138,6 +146,7 @@ class RobotState:
             for i, (r, q) in enumerate(zip(self._scene.robots, qs)):
                 self._q[i] = np.clip(np.asarray(q, dtype=np.float64), r.robot.qlim[:, 0], r.robot.qlim[:, 1])
             self._version += 1
+            self._changed_at = time.time()
         self._notify(origin)
 
     # --- listeners ----------------------------------------------------------------------------------------------

@@ -169,6 +169,10 @@ class TeachPanel(Panel):
         for g, q in zip(self.groups, snap.q):
             qf = g.robot.to_file_units(q)
             for s, v in zip(g.sliders, qf):
+                if s.update_timestamp > snap.changed_at:
+                    # the browser moved this slider after the state we are drawing: its own callback brings the
+                    # newer value into the state; writing the older one back would undo the user's move
+                    continue
                 v = float(np.clip(v, s.min, s.max))
                 if abs(s.value - v) > 1e-9:
                     s.value = v
