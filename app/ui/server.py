@@ -57,12 +57,15 @@ def warm_up() -> None:
     from app.kinematics import fk, fk_frames, jacobian
     from app.kinematics.dh import dh_rows, robot_from_dh
     from app.kinematics.ik import ik
+    from app.kinematics.poses import frame_poses
     from app.kinematics.trajectory import cartesian_path
 
     robot = robot_from_dh(dh_rows("standard", [0, 0], [0, 0], [1.0, 1.0], [0, 0]), name="warm-up")
     q = np.array([0.3, 0.4])
     fk(robot, q)
     fk_frames(robot, q)
+    frame_poses(robot, q)
+    frame_poses(robot, q, relative=True)
     jacobian(robot, q)
     ik(robot, fk(robot, q), mask=[1, 1, 0, 0, 0, 0])
     ik(robot, np.stack([fk(robot, q)] * 2), mask=[1, 1, 0, 0, 0, 0])
