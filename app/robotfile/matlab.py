@@ -1890,7 +1890,9 @@ def import_matlab(text: str, source: str = "script.m") -> ImportResult:
     names: dict[int, str] = {}
     for r in serials:
         name = _display_name(r)
-        if name != r.name:
+        if r.name is None:
+            interp.warn(f"robot {r.label} has no 'name'; it is called {name!r} in Pendant", r.line)
+        elif name != r.name:
             interp.warn(f"robot {r.label} has the name {r.name!r}; it is called {name!r} in Pendant", r.line)
         names[id(r)] = name
     imported: list[ImportedRobot] = []

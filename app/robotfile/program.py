@@ -63,6 +63,7 @@ PROGRAM_TEMPLATES: dict[str, str] = {
     "program_robot": "this program is for robot file '{file}'{name}, not '{other}'",
     "program_joints": "the program's waypoints have {got} joint values, the robot {robot} has {expected}",
     "too_many": "at most {limit} {what} are allowed, got {count}",
+    "speed_range": "a speed is a percentage above 0 and at most 100, got {value}",
 }
 register(PROGRAM_TEMPLATES)
 
@@ -209,7 +210,7 @@ def _move(v: V, names: Sequence[str]) -> Move:
     if "speed" in e:
         speed = e["speed"].quantity("plain")
         if not 0 < speed <= 100:
-            raise e["speed"].error("out_of_range", low=0, high=100, value=f"{speed:.12g}")
+            raise e["speed"].error("speed_range", value=f"{speed:.12g}")
     dwell = _seconds(e["dwell"], allow_zero=True) if "dwell" in e else 0.0
     return Move(kind, to, profile, duration, speed, dwell, line=v.line)  # type: ignore[arg-type]
 

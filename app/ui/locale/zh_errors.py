@@ -101,6 +101,7 @@ ERRORS: dict[str, str] = {
     "program_robot": "该程序属于机器人文件 '{file}'{name}，而不是 '{other}'",
     "program_joints": "程序的路点有 {got} 个关节值，机器人 {robot} 有 {expected} 个",
     "too_many": "{what} 最多允许 {limit} 个，实际为 {count}",
+    "speed_range": "速度是大于 0、不超过 100 的百分比，实际为 {value}",
 }
 
 HINTS: dict[str, str] = {
