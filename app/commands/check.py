@@ -53,6 +53,10 @@ def run(args: argparse.Namespace) -> int:
             continue
         robots = ", ".join(f"{r.name} ({r.robot.n} joints)" for r in scene.robots)
         print(f"{path}: ok: {robots}")
+        for r in scene.robots:
+            rows = " ".join(a for a, m in zip(("x", "y", "z", "rx", "ry", "rz"), r.robot.task_mask) if m)
+            how = "derived from the Jacobian" if r.robot.task_mask_derived else "the file's ik_mask"
+            print(f"  {r.name}: task rows {rows} ({how})")
         if str(path).lower().endswith(".urdf"):
             from app.robotfile.urdf import default_tip, tip_candidates
 

@@ -33,10 +33,6 @@ class Entry:
     version: int = 0
     memory: bool = False
 
-    @property
-    def label(self) -> str:
-        return self.key
-
 
 @dataclass
 class Library:

@@ -240,10 +240,6 @@ class SceneView:
         """(position (3,), wxyz (4,)) of robot i's drawn tool frame, as last sent."""
         return np.asarray(self.robots[i].tool.position), np.asarray(self.robots[i].tool.wxyz)
 
-    def remove(self) -> None:
-        """Remove everything this view added."""
-        self.api.reset()
-
 
 def _nice(x: float) -> float:
     """A round grid spacing near x: 1, 2 or 5 times a power of ten."""

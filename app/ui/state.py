@@ -159,11 +159,6 @@ class RobotState:
             if fn in self._listeners:
                 self._listeners.remove(fn)
 
-    @property
-    def listener_count(self) -> int:
-        with self._lock:
-            return len(self._listeners)
-
     def _notify(self, origin: object) -> None:
         snap = self.snapshot(origin)
         with self._lock:

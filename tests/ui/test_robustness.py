@@ -342,8 +342,8 @@ def test_uploaded_names_never_leave_the_robot_folder(tmp_path: Path) -> None:
                 "content": data,
             }
         )
-        assert wait_until(lambda: program.doc.name == "../../x")
-        assert "evil.program.yaml" in program.status.content and "../" not in program.status.content
+        assert wait_until(lambda: program.doc.name == "../../x" and "evil.program.yaml" in program.status.content)
+        assert "../" not in program.status.content
         # the upload wrote nothing; Save writes under the robot's folder with a sanitised name
         assert sorted(p.name for p in served.iterdir()) == ["scara.yaml", "scara_seed.program.yaml"]
         path = program.save()

@@ -27,6 +27,7 @@ MESSAGES: dict[str, str] = {
     "readout.manipulability": "manipulability",
     "readout.condition": "condition number",
     "readout.task_rows": "task rows",
+    "readout.derived": "derived",
     "readout.copy": "Copy",
     "view.title": "View",
     "view.joint_frames": "Joint frames",

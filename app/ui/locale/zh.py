@@ -27,6 +27,7 @@ MESSAGES: dict[str, str] = {
     "readout.manipulability": "可操作度",
     "readout.condition": "条件数",
     "readout.task_rows": "任务维度",
+    "readout.derived": "自动推导",
     "readout.copy": "复制",
     "view.title": "显示",
     "view.joint_frames": "关节坐标系",

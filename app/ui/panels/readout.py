@@ -77,7 +77,9 @@ class ReadoutPanel(Panel):
                     f"| q | {fmt(robot.to_file_units(q), 2)} |",
                     f"| {tr('readout.manipulability')} | {w:.4g} |",
                     f"| {tr('readout.condition')} | {'∞' if not np.isfinite(c) else f'{c:.3g}'} |",
-                    f"| {tr('readout.task_rows')} | {mask} |",
+                    f"| {tr('readout.task_rows')} | {mask}"
+                    + (f" ({tr('readout.derived')})" if robot.task_mask_derived else "")
+                    + " |",
                     "",
                     "```\n" + matrix + "\n```",
                 ]
