@@ -32,6 +32,16 @@ class Panel:
         """The tab is going away: stop any work of this panel."""
 
 
+def mirror(handle: Any, value: Any, snap: Snapshot) -> None:
+    """Show `value` (derived from the state in `snap`) in a widget the browser also edits. Skipped when the browser
+    changed the widget after that state was made: its own callback is about to bring the newer value into the state,
+    and writing the older one back would undo the user's move (viser stamps every widget update with time.time())."""
+    if handle.update_timestamp > snap.changed_at:
+        return
+    if handle.value != value:
+        handle.value = value
+
+
 def finite_in(value: Any, lo: float, hi: float) -> float | None:
     """value as a float clamped into [lo, hi], or None when it is not a finite number (browser input is untrusted)."""
     try:

@@ -10,7 +10,7 @@ from app.robotfile.errors import RobotFileError
 
 from ..i18n import LANGUAGE_NAMES, translate_error
 from ..state import Snapshot
-from .base import Panel, option_key
+from .base import Panel, mirror, option_key
 from .builder import BUILDER_KEY
 
 
@@ -53,7 +53,9 @@ class PickerPanel(Panel):
             return
         key = option_key(self.dropdown.value, self.options)
         if key is None:  # not an option we offered: put the dropdown back
-            self.refresh(self.session.snapshot)
+            shown = next((lab for lab, k in self.options.items() if k == self.session.snapshot.key), None)
+            if shown is not None:
+                self.dropdown.value = shown
             return
         entry = self.session.server.library.get(key)
         if entry is not None and key != self.session.snapshot.key:
@@ -69,8 +71,8 @@ class PickerPanel(Panel):
 
     def refresh(self, snap: Snapshot) -> None:
         current = next((lab for lab, k in self.options.items() if k == snap.key), None)
-        if current is not None and self.dropdown.value != current:
-            self.dropdown.value = current
+        if current is not None:
+            mirror(self.dropdown, current, snap)
         if snap.error is not None:
             self.error.content = (
                 "**"

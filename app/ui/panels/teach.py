@@ -13,7 +13,7 @@ import viser
 from app.kinematics import Robot
 
 from ..state import Snapshot
-from .base import Panel, finite_in, option_key
+from .base import Panel, finite_in, mirror, option_key
 
 STEPS = ("0.1", "1", "10")
 NEAR_LIMIT = 0.05  # fraction of a joint's range that counts as "near its limit"
@@ -169,13 +169,7 @@ class TeachPanel(Panel):
         for g, q in zip(self.groups, snap.q):
             qf = g.robot.to_file_units(q)
             for s, v in zip(g.sliders, qf):
-                if s.update_timestamp > snap.changed_at:
-                    # the browser moved this slider after the state we are drawing: its own callback brings the
-                    # newer value into the state; writing the older one back would undo the user's move
-                    continue
-                v = float(np.clip(v, s.min, s.max))
-                if abs(s.value - v) > 1e-9:
-                    s.value = v
+                mirror(s, float(np.clip(v, s.min, s.max)), snap)
             near = near_limits(g.robot, q)
             g.limits.visible = bool(near)
             if near:
