@@ -17,6 +17,7 @@ and asserts correctness only.
 from __future__ import annotations
 
 import argparse
+import asyncio
 import math
 import re
 import subprocess
@@ -26,7 +27,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import msgspec
 import numpy as np
+import websockets
+import zstandard
 
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:  # run as a script from anywhere
@@ -34,7 +38,7 @@ if str(ROOT) not in sys.path:  # run as a script from anywhere
 
 from app.kinematics import Robot, fk  # noqa: E402
 from app.robotfile import load_scene  # noqa: E402
-from app.ui.wsclient import WireClient  # noqa: E402
+from app.ui.wsclient import camera_message, decode_frame, subprotocol  # noqa: E402
 
 ATOL_M = 1e-5
 ERROR_WORDS = re.compile(r"Traceback|Error|Exception", re.IGNORECASE)
@@ -50,25 +54,28 @@ class ClientRun:
     coalesced: int = 0
     foreign: int = 0
     lost: int = 0
-    last_expected: np.ndarray | None = None
-    pending: list[tuple[float, np.ndarray]] = field(default_factory=list)  # (send time, expected tool position)
-    answered: list[np.ndarray] = field(default_factory=list)
-    lock: threading.Lock = field(default_factory=threading.Lock)
+    last_expected: tuple[float, ...] | None = None
+    pending: list[tuple[float, tuple[float, ...]]] = field(default_factory=list)  # (send time, expected tool position)
+    answered: list[tuple[float, ...]] = field(default_factory=list)
+    position: tuple[float, ...] | None = None  # the tool position last received
     final_ok: bool = False
     error: str | None = None
 
     def on_position(self, p: tuple[float, ...], t: float) -> None:
-        pos = np.asarray(p)
-        with self.lock:
-            for k, (t_send, expected) in enumerate(self.pending):
-                if np.allclose(pos, expected, atol=ATOL_M):
-                    self.latencies.append(t - t_send)
-                    self.coalesced += k
-                    self.answered.append(expected)
-                    del self.pending[: k + 1]
-                    return
-            if not any(np.allclose(pos, e, atol=ATOL_M) for e in self.answered[-3:]):
-                self.foreign += 1
+        self.position = p
+        for k, (t_send, expected) in enumerate(self.pending):
+            if _near(p, expected):
+                self.latencies.append(t - t_send)
+                self.coalesced += k
+                self.answered.append(expected)
+                del self.pending[: k + 1]
+                return
+        if not any(_near(p, e) for e in self.answered[-3:]):
+            self.foreign += 1
+
+
+def _near(a: tuple[float, ...] | None, b: tuple[float, ...]) -> bool:
+    return a is not None and all(abs(x - y) <= ATOL_M for x, y in zip(a, b))
 
 
 @dataclass
@@ -110,77 +117,109 @@ def j1_degrees(client: int, k: int) -> float:
 def drive(
     port: int, robot: Robot, q0: np.ndarray, clients: int, seconds: float, hz: float, tool_node: str | None = None
 ) -> LoadResult:
-    """Connect `clients` WireClients to the server on `port`, drive J1 at `hz` for `seconds` each (phases spread over
-    one period), and collect what they saw. q0: the robot's start pose [rad | m] (the other joints stay there)."""
+    """Connect `clients` websocket clients to the server on `port`, drive J1 at `hz` for `seconds` each (phases spread
+    over one period), and collect what they saw. q0: the robot's start pose [rad | m] (the other joints stay there).
+
+    All clients run on one asyncio loop in this thread, each frame timestamped as it arrives and decoded at once: the
+    measuring side holds no locks and starts no threads, so its own scheduling adds as little as it can to the
+    figures (in a classroom every browser has its own machine)."""
     node = tool_node or f"/pendant/r0/f{len(robot.joints) + 1}"
-    t_connect = time.perf_counter()
-    wires: list[WireClient] = []
+    steps = math.ceil(seconds * hz - 1e-9)  # as many as fit in `seconds` at `hz`
+
+    def expected(c: int, k: int) -> tuple[float, ...]:
+        q = q0.copy()
+        q[0] = math.radians(j1_degrees(c, k))
+        return tuple(float(x) for x in fk(robot, q)[:3, 3])
+
+    plans = [[(j1_degrees(c, k), expected(c, k)) for k in range(steps)] for c in range(clients)]
+    home = tuple(float(x) for x in fk(robot, q0)[:3, 3])
     runs = [ClientRun(i) for i in range(clients)]
-    try:
-        for _ in range(clients):
-            wires.append(WireClient(port))
-        uuids = []
-        for w in wires:
-            ok = w.wait_for(lambda w=w: any(str(p.get("label", "")).startswith("J1") for p in w.gui.values()), 60)
-            if not ok:
-                raise TimeoutError("a client got no J1 slider")
-            uuids.append(w.find_gui("J1"))
-        home = fk(robot, q0)[:3, 3]
-        for w in wires:  # the first render's tool position has arrived: what comes next answers our sliders
-            if not w.wait_for(lambda w=w: np.allclose(w.positions.get(node, (9e9,) * 3), home, atol=ATOL_M), 60):
-                raise TimeoutError("a client's scene never showed the start pose")
-        connect_s = time.perf_counter() - t_connect
-        for w, run in zip(wires, runs):
-            w.on_position = lambda name, p, t, run=run: run.on_position(p, t) if name == node else None
+    return asyncio.run(_drive(port, runs, plans, home, node, hz))
 
-        period = 1.0 / hz
-        t0 = time.perf_counter() + 0.2
 
-        def sender(c: int) -> None:
-            run, w, uuid = runs[c], wires[c], uuids[c]
-            try:
-                k = 0
-                while True:
-                    t_k = t0 + (c / clients) * period + k * period
-                    if t_k - t0 >= seconds:
-                        return
-                    delay = t_k - time.perf_counter()
+async def _drive(
+    port: int,
+    runs: list[ClientRun],
+    plans: list[list[tuple[float, tuple[float, ...]]]],
+    home: tuple[float, ...],
+    node: str,
+    hz: float,
+) -> LoadResult:
+    t_connect = time.perf_counter()
+    ready = [asyncio.Event() for _ in runs]
+    go = asyncio.Event()
+    period = 1.0 / hz
+    clock: dict[str, float] = {}
+
+    async def client(c: int) -> None:
+        run, slider = runs[c], None
+        try:
+            async with websockets.connect(
+                f"ws://127.0.0.1:{port}", subprotocols=[subprotocol()], max_size=None, compression=None
+            ) as ws:
+                await ws.send(camera_message())
+                dctx = zstandard.ZstdDecompressor()
+
+                async def read() -> None:
+                    nonlocal slider
+                    async for raw in ws:
+                        t = time.perf_counter()
+                        if not isinstance(raw, bytes):
+                            continue
+                        for m in decode_frame(raw, dctx)[0]:
+                            kind = m.get("type", "")
+                            if kind == "SetPositionMessage" and m["name"] == node:
+                                p = tuple(m["position"])
+                                if go.is_set():
+                                    run.on_position(p, t)
+                                else:
+                                    run.position = p
+                            elif kind == "GuiSliderMessage" and str(m["props"].get("label", "")).startswith("J1"):
+                                slider = m["uuid"]
+                        if not go.is_set() and slider is not None and _near(run.position, home):
+                            ready[c].set()  # the first render has arrived: what comes next answers our sliders
+
+                reader = asyncio.create_task(read())
+                await go.wait()
+                for k, (deg, exp) in enumerate(plans[c]):
+                    delay = clock["t0"] + (c / len(runs)) * period + k * period - time.perf_counter()
                     if delay > 0:
-                        time.sleep(delay)  # pacing the load, not a wait for a result
-                    deg = j1_degrees(c, k)
-                    q = q0.copy()
-                    q[0] = math.radians(deg)
-                    expected = fk(robot, q)[:3, 3]
-                    with run.lock:
-                        run.pending.append((time.perf_counter(), expected))
-                        run.last_expected = expected
-                    w.set_gui(uuid, deg)
+                        await asyncio.sleep(delay)  # pacing the load, not a wait for a result
+                    run.pending.append((time.perf_counter(), exp))
+                    run.last_expected = exp
+                    await ws.send(
+                        msgspec.msgpack.encode({"type": "GuiUpdateMessage", "uuid": slider, "updates": {"value": deg}})
+                    )
                     run.sent += 1
-                    k += 1
-            except Exception as e:  # recorded: a client that cannot send is a failed run
-                run.error = f"{type(e).__name__}: {e}"
-
-        threads = [threading.Thread(target=sender, args=(c,), name=f"load-{c}", daemon=True) for c in range(clients)]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join(seconds + 30)
-        # the last answers
-        for w, run in zip(wires, runs):
-            exp = run.last_expected
-            run.final_ok = exp is not None and w.wait_for(
-                lambda w=w, exp=exp: np.allclose(w.positions.get(node, (9e9,) * 3), exp, atol=ATOL_M), 10
-            )
-            with run.lock:
+                deadline = time.perf_counter() + 10.0  # the last answers
+                while time.perf_counter() < deadline and not reader.done():
+                    if run.last_expected is None or _near(run.position, run.last_expected):
+                        break
+                    await asyncio.sleep(0.01)
+                run.final_ok = run.last_expected is not None and _near(run.position, run.last_expected)
                 # an unanswered message is lost only if no newer one was answered (else it was coalesced away)
                 run.lost = len(run.pending)
-                run.pending.clear()
-            if w.errors:
-                run.error = run.error or repr(w.errors[0])
-        return LoadResult(runs, seconds, connect_s)
-    finally:
-        for w in wires:
-            w.close()
+                reader.cancel()
+        except Exception as e:  # recorded: a client that cannot connect or send is a failed run
+            run.error = f"{type(e).__name__}: {e}"
+            ready[c].set()
+
+    tasks = [asyncio.create_task(client(c)) for c in range(len(runs))]
+    try:
+        await asyncio.wait_for(asyncio.gather(*(r.wait() for r in ready)), 60)
+    except TimeoutError:
+        for c, r in enumerate(ready):
+            if not r.is_set():
+                runs[c].error = "no J1 slider or start pose within 60 s"
+        for t in tasks:
+            t.cancel()
+        await asyncio.gather(*tasks, return_exceptions=True)
+        return LoadResult(runs, 0.0, time.perf_counter() - t_connect)
+    connect_s = time.perf_counter() - t_connect
+    clock["t0"] = time.perf_counter() + 0.2
+    go.set()
+    await asyncio.gather(*tasks)
+    return LoadResult(runs, len(plans[0]) / hz if plans else 0.0, connect_s)
 
 
 def start_server(robot_file: str) -> tuple[subprocess.Popen[str], int, list[str]]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import signal
 import sys
@@ -69,8 +70,22 @@ def run(args: argparse.Namespace) -> int:
 
     signal.signal(signal.SIGINT, stop)
     signal.signal(signal.SIGTERM, stop)
-    while not done.wait(0.5):
-        pass
+
+    def settle() -> None:
+        server.wait_warm_up()
+        freeze_startup_heap()
+
+    threading.Thread(target=settle, name="pendant-settle", daemon=True).start()
+    done.wait()  # no polling: a thread waking twice a second takes the interpreter lock from the tabs
     print("Pendant: stopping", flush=True)
     server.stop()
     return 0
+
+
+def freeze_startup_heap() -> None:
+    """Move every object alive after start-up (numpy, numba, trimesh, viser, the robot library: millions of objects)
+    out of the garbage collector's reach. A full collection otherwise walks them all, stopping every tab for 70–300 ms
+    (measured with 30 clients on the 2-core CI machine); what sessions allocate later is still collected. Only the
+    serving process does this: a script or notebook calling app.show keeps its own collector settings."""
+    gc.collect()
+    gc.freeze()

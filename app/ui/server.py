@@ -125,11 +125,16 @@ class PendantServer:
         self.viser.on_client_disconnect(self._on_disconnect)
         self._stop = threading.Event()
         # Load (or, on a fresh install, compile) the kernels behind jogging and IK now, not on a student's first drag.
-        threading.Thread(target=warm_up, name="pendant-warm-up", daemon=True).start()
+        self._warm_up = threading.Thread(target=warm_up, name="pendant-warm-up", daemon=True)
+        self._warm_up.start()
         self._watcher: threading.Thread | None = None
         if watch:
             self._watcher = threading.Thread(target=self._watch, name="pendant-watch", daemon=True)
             self._watcher.start()
+
+    def wait_warm_up(self) -> None:
+        """Return once the kernels are loaded and the mesh library imported (see warm_up)."""
+        self._warm_up.join()
 
     @property
     def url(self) -> str:

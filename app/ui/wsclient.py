@@ -129,27 +129,11 @@ class WireClient:
             self._ready.set()
 
     async def _main(self) -> None:
-        proto = websockets.Subprotocol(f"viser-v{viser.__version__}")
         async with websockets.connect(
-            self.url, subprotocols=[proto], max_size=None, compression=None, close_timeout=1
+            self.url, subprotocols=[subprotocol()], max_size=None, compression=None, close_timeout=1
         ) as ws:
             self._ws = ws
-            await ws.send(
-                msgspec.msgpack.encode(
-                    {
-                        "type": "ViewerCameraMessage",
-                        "wxyz": (1.0, 0.0, 0.0, 0.0),
-                        "position": (3.0, 3.0, 3.0),
-                        "fov": 1.0,
-                        "near": 0.01,
-                        "far": 100.0,
-                        "image_height": 480,
-                        "image_width": 640,
-                        "look_at": (0.0, 0.0, 0.0),
-                        "up_direction": (0.0, 0.0, 1.0),
-                    }
-                )
-            )
+            await ws.send(camera_message())
             self._ready.set()
             dctx = zstandard.ZstdDecompressor()
             try:
@@ -160,13 +144,10 @@ class WireClient:
                 pass
 
     def _handle(self, raw: bytes, dctx: zstandard.ZstdDecompressor) -> None:
-        n_raw = int.from_bytes(raw[0:8], "little")
-        n_comp = int.from_bytes(raw[8:16], "little")
-        payload = msgspec.msgpack.decode(dctx.decompress(raw[16 : 16 + n_comp], max_output_size=n_raw))
-        buffers = _binary_buffers(raw, 16 + n_comp, payload.get("binaryBufferLengths", ()))
+        messages, buffers = decode_frame(raw, dctx)
         now = time.perf_counter()
         with self._cond:
-            for m in payload["messages"]:
+            for m in messages:
                 kind = m.get("type", "")
                 self.types[kind] = self.types.get(kind, 0) + 1
                 if "name" in m and "props" in m and kind.endswith("Message") and not kind.startswith("Gui"):
@@ -174,7 +155,7 @@ class WireClient:
                     if "position" in m["props"]:
                         self.positions[m["name"]] = tuple(m["props"]["position"])
                 elif kind == "RemoveSceneNodeMessage":
-                    self.nodes.pop(m.get("name"), None)
+                    self.nodes.pop(m.get("name", ""), None)
                 if kind == "SetPositionMessage":
                     self.positions[m["name"]] = tuple(m["position"])
                     self.position_times[m["name"]] = now
@@ -187,7 +168,7 @@ class WireClient:
                 elif kind == "GuiUpdateMessage" and m.get("uuid") in self.gui:
                     self.gui[m["uuid"]].update(m["updates"])
                 elif kind == "GuiRemoveMessage":
-                    self.gui.pop(m.get("uuid"), None)
+                    self.gui.pop(m.get("uuid", ""), None)
                 elif kind == "PointCloudMessage":
                     self.point_clouds[m["name"]] = _array(m["props"]["points"], buffers)
                 elif kind == "SceneNodeUpdateMessage" and "points" in m.get("updates", {}):
@@ -207,6 +188,38 @@ class WireClient:
                         self.downloads[t["filename"]] = b"".join(t["parts"][i] for i in range(t["count"]))
                         del self._transfers[m["transfer_uuid"]]
             self._cond.notify_all()
+
+
+def decode_frame(raw: bytes, dctx: zstandard.ZstdDecompressor) -> tuple[list[dict[str, Any]], list[memoryview]]:
+    """(messages, binary buffers) of one server frame: 8-byte raw length, 8-byte compressed length, zstd msgpack
+    {"messages": [...], "binaryBufferLengths": [...]}, then the buffers."""
+    n_raw = int.from_bytes(raw[0:8], "little")
+    n_comp = int.from_bytes(raw[8:16], "little")
+    payload = msgspec.msgpack.decode(dctx.decompress(raw[16 : 16 + n_comp], max_output_size=n_raw))
+    return payload["messages"], _binary_buffers(raw, 16 + n_comp, payload.get("binaryBufferLengths", ()))
+
+
+def camera_message() -> bytes:
+    """The ViewerCameraMessage a browser sends first; the server treats the connection as a client after it."""
+    return msgspec.msgpack.encode(
+        {
+            "type": "ViewerCameraMessage",
+            "wxyz": (1.0, 0.0, 0.0, 0.0),
+            "position": (3.0, 3.0, 3.0),
+            "fov": 1.0,
+            "near": 0.01,
+            "far": 100.0,
+            "image_height": 480,
+            "image_width": 640,
+            "look_at": (0.0, 0.0, 0.0),
+            "up_direction": (0.0, 0.0, 1.0),
+        }
+    )
+
+
+def subprotocol() -> websockets.Subprotocol:
+    """The websocket subprotocol viser's server expects of this viser version."""
+    return websockets.Subprotocol(f"viser-v{viser.__version__}")
 
 
 def _binary_buffers(raw: bytes, offset: int, lengths: Any) -> list[memoryview]:

@@ -5,7 +5,9 @@ The toolbox's teach(): sliders bounded by qlim; a joint within 5% of its range f
 
 from __future__ import annotations
 
+from collections.abc import Callable, Coroutine
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import viser
@@ -95,7 +97,7 @@ class TeachPanel(Panel):
                 hint=tr("teach.slider_hint", lo=f"{lo:g}", hi=f"{hi:g}"),
                 disabled=self.session.read_only,
             )
-            s.on_update(lambda ev, i=i, j=j: self._on_slider(i, j, ev))
+            s.on_update(self._slider_callback(i, j))
             b = gui.add_button_group(" ", ["−", "+"], visible=not self.session.read_only)
             b.on_click(lambda ev, i=i, j=j: self._on_step(i, j, ev))
             sliders.append(s)
@@ -106,6 +108,17 @@ class TeachPanel(Panel):
     # --- browser events (untrusted values) ------------------------------------------------------------------------
     def _current(self, i: int) -> np.ndarray:
         return np.array(self.session.snapshot.q[i]) if i < len(self.session.snapshot.q) else np.zeros(0)
+
+    def _slider_callback(self, i: int, j: int) -> Callable[[viser.GuiEvent], Coroutine[Any, Any, None]]:
+        """The slider's callback as a coroutine: viser runs it on its event loop, the thread that also sends the
+        answer, instead of handing it to one of its 32 worker threads. A slider update costs about a millisecond; with
+        a classroom dragging, workers woken for each one spent as long waiting for the interpreter lock as computing
+        (measured by benchmarks/load_test.py: 30 tabs at 10 Hz, run-queue wait 75% of the server's CPU time → 2%)."""
+
+        async def on_update(event: viser.GuiEvent) -> None:
+            self._on_slider(i, j, event)
+
+        return on_update
 
     def _on_slider(self, i: int, j: int, event: viser.GuiEvent) -> None:
         if event.client is None:
