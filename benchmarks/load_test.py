@@ -5,20 +5,27 @@ Each client sends J1 values as a browser does (GuiUpdateMessage) and watches the
 An update is matched to the oldest outstanding slider message whose forward kinematics it equals (1e-5 m); the time
 between the two is the latency. An update that matches nothing this client sent is a "foreign" one (another tab's
 state leaking in), a slider message never answered is "lost" (or "coalesced" when a newer one was answered first),
-and each client's last tool position must equal fk of the last value it sent.
+and each client's last tool position must equal fk of the last value it sent. Every frame carries the server's send
+time (viser stamps it with time.perf_counter(), the machine's monotonic clock), so each latency is also split into the
+server's part (slider sent → answer sent) and the part spent reaching and being read by the client process.
 
-    python benchmarks/load_test.py [--clients 30] [--seconds 30] [--hz 10] [--in-process]
+    python benchmarks/load_test.py [--clients 30] [--seconds 30] [--hz 10] [--pin] [--probe 3] [--in-process]
 
 By default the server runs as its own process (`python -m app serve --port 0`), as in a lab, so the clients do not
-share its interpreter lock; its output is scanned for errors. tests/ui/test_load.py runs a short version of drive()
-and asserts correctness only.
+share its interpreter lock; its output is scanned for errors. --pin puts the server on CPU 0 and the clients on the
+others, as if the browsers were on their own machines. --probe first measures how much CPU time this machine itself
+takes away: a busy loop on each CPU notes every stretch of more than 2 ms in which it did not run (a virtual machine's
+host, or the kernel, running something else); such a stretch delays every client at once and bounds any latency
+figure measured here. tests/ui/test_load.py runs a short version of drive() and asserts correctness only.
 """
 
 from __future__ import annotations
 
 import argparse
 import asyncio
+import gc
 import math
+import os
 import re
 import subprocess
 import sys
@@ -51,6 +58,7 @@ class ClientRun:
     index: int
     sent: int = 0
     latencies: list[float] = field(default_factory=list)
+    server_latencies: list[float] = field(default_factory=list)  # slider sent -> the server sent the answer [s]
     coalesced: int = 0
     foreign: int = 0
     lost: int = 0
@@ -61,11 +69,13 @@ class ClientRun:
     final_ok: bool = False
     error: str | None = None
 
-    def on_position(self, p: tuple[float, ...], t: float) -> None:
+    def on_position(self, p: tuple[float, ...], t: float, t_server: float) -> None:
+        """A tool position arrived at t [perf_counter s] in a frame the server sent at t_server."""
         self.position = p
         for k, (t_send, expected) in enumerate(self.pending):
             if _near(p, expected):
                 self.latencies.append(t - t_send)
+                self.server_latencies.append(t_server - t_send)
                 self.coalesced += k
                 self.answered.append(expected)
                 del self.pending[: k + 1]
@@ -89,24 +99,34 @@ class LoadResult:
         return np.array([x for c in self.clients for x in c.latencies]) * 1e3
 
     @property
+    def server_latencies_ms(self) -> np.ndarray:
+        return np.array([x for c in self.clients for x in c.server_latencies]) * 1e3
+
+    @property
     def correct(self) -> bool:
         """Every client's scene followed its own slider: its last position is fk of its last value, nothing foreign
         arrived, nothing was lost."""
         return all(c.final_ok and c.foreign == 0 and c.lost == 0 and c.error is None for c in self.clients)
 
     def summary(self) -> str:
-        lat = self.latencies_ms
+        lat, srv = self.latencies_ms, self.server_latencies_ms
         sent = sum(c.sent for c in self.clients)
-        pct = (lambda q: f"{np.percentile(lat, q):.1f}") if lat.size else (lambda q: "-")
         return (
             f"{len(self.clients)} clients, {self.seconds:.0f} s (connected in {self.connect_seconds:.1f} s): "
             f"{sent} slider messages, {lat.size} answered, "
             f"{sum(c.coalesced for c in self.clients)} coalesced, {sum(c.lost for c in self.clients)} lost, "
-            f"{sum(c.foreign for c in self.clients)} foreign updates; "
-            f"slider -> tool frame p50 {pct(50)} ms, p95 {pct(95)} ms, "
-            f"max {lat.max() if lat.size else float('nan'):.1f} ms; "
-            f"every client followed its own slider: {'yes' if self.correct else 'NO'}"
+            f"{sum(c.foreign for c in self.clients)} foreign updates\n"
+            f"  slider -> tool frame in the client: {_percentiles(lat)}\n"
+            f"  of which in the server (slider sent -> answer sent): {_percentiles(srv)}\n"
+            f"  every client followed its own slider: {'yes' if self.correct else 'NO'}"
         )
+
+
+def _percentiles(ms: np.ndarray) -> str:
+    if not ms.size:
+        return "no answers"
+    p50, p95, p99 = np.percentile(ms, [50, 95, 99])
+    return f"p50 {p50:.1f} ms, p95 {p95:.1f} ms, p99 {p99:.1f} ms, max {ms.max():.1f} ms"
 
 
 def j1_degrees(client: int, k: int) -> float:
@@ -166,12 +186,13 @@ async def _drive(
                         t = time.perf_counter()
                         if not isinstance(raw, bytes):
                             continue
-                        for m in decode_frame(raw, dctx)[0]:
+                        frame = decode_frame(raw, dctx)
+                        for m in frame.messages:
                             kind = m.get("type", "")
                             if kind == "SetPositionMessage" and m["name"] == node:
                                 p = tuple(m["position"])
                                 if go.is_set():
-                                    run.on_position(p, t)
+                                    run.on_position(p, t, frame.sent_at)
                                 else:
                                     run.position = p
                             elif kind == "GuiSliderMessage" and str(m["props"].get("label", "")).startswith("J1"):
@@ -222,14 +243,16 @@ async def _drive(
     return LoadResult(runs, len(plans[0]) / hz if plans else 0.0, connect_s)
 
 
-def start_server(robot_file: str) -> tuple[subprocess.Popen[str], int, list[str]]:
-    """`python -m app serve --port 0` in its own process; (process, port, its output lines as they come)."""
+def start_server(robot_file: str, cpus: set[int] | None = None) -> tuple[subprocess.Popen[str], int, list[str]]:
+    """`python -m app serve --port 0` in its own process (on `cpus` if given); (process, port, its output lines as they
+    come)."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "app", "serve", "--port", "0", "--robot", robot_file],
         cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,
+        preexec_fn=(lambda: os.sched_setaffinity(0, cpus)) if cpus else None,
     )
     assert proc.stdout is not None
     log: list[str] = []
@@ -247,16 +270,60 @@ def start_server(robot_file: str) -> tuple[subprocess.Popen[str], int, list[str]
     return proc, port, log
 
 
+def cpu_gaps(cpu: int, seconds: float, gap_s: float = 0.002) -> tuple[int, float, float]:
+    """Run a busy loop on one CPU for `seconds`; (stretches longer than gap_s in which it did not run, the longest [s],
+    the share of the time they add up to). On an idle machine of one's own this is (0, 0, 0)."""
+    before = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {cpu})
+    try:
+        n, longest, lost = 0, 0.0, 0.0
+        t0 = last = time.perf_counter()
+        while last - t0 < seconds:
+            t = time.perf_counter()
+            if t - last > gap_s:
+                n, longest, lost = n + 1, max(longest, t - last), lost + (t - last)
+            last = t
+        return n, longest, lost / seconds
+    finally:
+        os.sched_setaffinity(0, before)
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time [s] a process has used (Linux /proc; nan elsewhere)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--clients", type=int, default=30)
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--hz", type=float, default=10.0)
     ap.add_argument("--robot", default="scara.yaml", help="a robot file in robots/")
+    ap.add_argument("--pin", action="store_true", help="server on CPU 0, clients on the other CPUs")
+    ap.add_argument("--probe", type=float, default=0.0, metavar="S", help="first measure CPU availability, S s per CPU")
     ap.add_argument("--in-process", action="store_true", help="run the server in this process (shares its GIL)")
     args = ap.parse_args()
+    cpus = sorted(os.sched_getaffinity(0))
+    if args.probe > 0:
+        for cpu in cpus:
+            n, longest, lost = cpu_gaps(cpu, args.probe)
+            print(
+                f"CPU {cpu}: a busy loop lost the CPU {n} times for > 2 ms in {args.probe:g} s, "
+                f"longest {longest * 1e3:.1f} ms, {lost:.1%} of the time"
+            )
+    server_cpus: set[int] | None = None
+    if args.pin and len(cpus) >= 2:
+        server_cpus = {cpus[0]}
+        os.sched_setaffinity(0, set(cpus[1:]))
+        print(f"server on CPU {cpus[0]}, clients on CPU {', '.join(map(str, cpus[1:]))}")
     sr = load_scene(ROOT / "robots" / args.robot).robots[0]
     q0 = np.array(sr.q, dtype=np.float64)
+    gc.collect()
+    gc.freeze()  # this process's own start-up heap: a full collection would pause every client at once
     if args.in_process:
         from app.ui.server import PendantServer
 
@@ -267,13 +334,20 @@ def main() -> None:
             server.stop()
         errors: list[str] = []
     else:
-        proc, port, log = start_server(args.robot)
+        proc, port, log = start_server(args.robot, server_cpus)
         try:
+            cpu0, t0 = cpu_seconds(proc.pid), time.perf_counter()
             result = drive(port, sr.robot, q0, args.clients, args.seconds, args.hz)
+            cpu1, t1 = cpu_seconds(proc.pid), time.perf_counter()
         finally:
             proc.terminate()
             proc.wait(10)
         errors = [line.rstrip() for line in log if ERROR_WORDS.search(line)]
+        answered = max(1, result.latencies_ms.size)
+        print(
+            f"server CPU time: {(cpu1 - cpu0) / (t1 - t0):.0%} of one CPU while driven, "
+            f"{(cpu1 - cpu0) / answered * 1e3:.2f} ms per answered slider message (connecting included)"
+        )
     print(result.summary())
     print(f"errors in the server log: {len(errors)}")
     for line in errors[:20]:

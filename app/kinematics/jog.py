@@ -125,10 +125,10 @@ def _reference(robot: Robot) -> float:
     return float(np.median(values)) or 1.0
 
 
-def manipulability_ratio(robot: Robot, q: ArrayLike) -> float:
+def manipulability_ratio(robot: Robot, q: ArrayLike, known: float | None = None) -> float:
     """Manipulability at q over the robot's typical value (the median over random q within limits): ~1 is normal,
-    below WARN_RATIO is close to a singularity."""
-    return manipulability(robot, q) / _reference(robot)
+    below WARN_RATIO is close to a singularity. known: manipulability(robot, q) when the caller has it already."""
+    return (manipulability(robot, q) if known is None else known) / _reference(robot)
 
 
 def follow(

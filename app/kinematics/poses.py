@@ -35,13 +35,17 @@ def _frames_pose7(P, parent, BT, q, tip, relative, out):  # pragma: no cover - c
     F = W.copy()
     if relative:
         for k in range(1, nj + 1):
-            a = parent[k - 1] + 1  # the parent frame's index
-            # F_k = W_a⁻¹ · W_k with W_a⁻¹ = [R_aᵀ, -R_aᵀ p_a]
+            # frame k in its parent's frame is joint k's own transform (origin · motion(q) · post): built from its
+            # coordinate alone, so a joint that did not move gives bit-identical numbers (no node to re-send)
             for r in range(3):
-                for c in range(3):
-                    F[k, r, c] = W[a, 0, r] * W[k, 0, c] + W[a, 1, r] * W[k, 1, c] + W[a, 2, r] * W[k, 2, c]
-                d0, d1, d2 = W[k, 0, 3] - W[a, 0, 3], W[k, 1, 3] - W[a, 1, 3], W[k, 2, 3] - W[a, 2, 3]
-                F[k, r, 3] = W[a, 0, r] * d0 + W[a, 1, r] * d1 + W[a, 2, r] * d2
+                for c in range(4):
+                    T[r, c] = 1.0 if r == c else 0.0
+            _kernels._mul_const(T, P, k - 1, 0)
+            _kernels._motion(T, P, k - 1, q)
+            _kernels._mul_const(T, P, k - 1, 12)
+            for r in range(3):
+                for c in range(4):
+                    F[k, r, c] = T[r, c]
     for k in range(nj + 2):
         m00, m01, m02 = F[k, 0, 0], F[k, 0, 1], F[k, 0, 2]
         m10, m11, m12 = F[k, 1, 0], F[k, 1, 1], F[k, 1, 2]

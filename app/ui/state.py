@@ -9,10 +9,11 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from app.kinematics.jacobian import task_measures
 from app.robotfile.scene import Scene
 
 from .library import Entry
@@ -31,6 +32,15 @@ class Snapshot:
     scene_version: int
     origin: object = None  # who made the change (a session), so it can skip echoing its own slider values
     changed_at: float = 0.0  # time.time() of the change (viser stamps widget updates with the same clock)
+    _measures: dict[int, tuple[float, float]] = field(default_factory=dict, repr=False)
+
+    def measures(self, i: int) -> tuple[float, float]:
+        """(manipulability, condition number) of robot i at this q (task_measures): computed once per snapshot for
+        all the panels that show them."""
+        if i not in self._measures:
+            assert self.scene is not None
+            self._measures[i] = task_measures(self.scene.robots[i].robot, self.q[i])
+        return self._measures[i]
 
 
 Listener = Callable[[Snapshot], None]

@@ -11,7 +11,7 @@ import asyncio
 import threading
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 import msgspec
 import numpy as np
@@ -144,7 +144,7 @@ class WireClient:
                 pass
 
     def _handle(self, raw: bytes, dctx: zstandard.ZstdDecompressor) -> None:
-        messages, buffers = decode_frame(raw, dctx)
+        messages, buffers, _ = decode_frame(raw, dctx)
         now = time.perf_counter()
         with self._cond:
             for m in messages:
@@ -190,13 +190,23 @@ class WireClient:
             self._cond.notify_all()
 
 
-def decode_frame(raw: bytes, dctx: zstandard.ZstdDecompressor) -> tuple[list[dict[str, Any]], list[memoryview]]:
-    """(messages, binary buffers) of one server frame: 8-byte raw length, 8-byte compressed length, zstd msgpack
-    {"messages": [...], "binaryBufferLengths": [...]}, then the buffers."""
+class Frame(NamedTuple):
+    """One server frame: its messages, the raw numpy buffers after them, and when the server sent it (its
+    time.perf_counter(); on Linux that is CLOCK_MONOTONIC, comparable across processes on one machine)."""
+
+    messages: list[dict[str, Any]]
+    buffers: list[memoryview]
+    sent_at: float
+
+
+def decode_frame(raw: bytes, dctx: zstandard.ZstdDecompressor) -> Frame:
+    """Decode a frame: 8-byte raw length, 8-byte compressed length, zstd msgpack {"messages": [...],
+    "timestampSec": ..., "binaryBufferLengths": [...]}, then the buffers."""
     n_raw = int.from_bytes(raw[0:8], "little")
     n_comp = int.from_bytes(raw[8:16], "little")
     payload = msgspec.msgpack.decode(dctx.decompress(raw[16 : 16 + n_comp], max_output_size=n_raw))
-    return payload["messages"], _binary_buffers(raw, 16 + n_comp, payload.get("binaryBufferLengths", ()))
+    buffers = _binary_buffers(raw, 16 + n_comp, payload.get("binaryBufferLengths", ()))
+    return Frame(payload["messages"], buffers, float(payload.get("timestampSec", float("nan"))))
 
 
 def camera_message() -> bytes:

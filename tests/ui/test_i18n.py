@@ -76,7 +76,7 @@ def gui_strings(client: WireClient) -> list[str]:
         for k in ("label", "hint", "_markdown", "_html", "placeholder"):
             v = props.get(k)
             if isinstance(v, str):
-                out.append(v)
+                out.append(re.sub(r"<[^>]*>", " ", v) if k == "_html" else v)  # markup is not shown
         for k in ("options",):
             v = props.get(k)
             if isinstance(v, (list, tuple)):

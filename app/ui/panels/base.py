@@ -42,6 +42,16 @@ def mirror(handle: Any, value: Any, snap: Snapshot) -> None:
         handle.value = value
 
 
+def show(handle: Any, content: str | None = None, visible: bool | None = None) -> None:
+    """Set a markdown or HTML widget's content and visibility, each only when it changes: a refresh runs on every
+    slider message, and every property set costs viser a cast and a comparison (about 15 µs) even when it sends
+    nothing."""
+    if visible is not None and handle.visible != visible:
+        handle.visible = visible
+    if content is not None and handle.content != content:
+        handle.content = content
+
+
 def finite_in(value: Any, lo: float, hi: float) -> float | None:
     """value as a float clamped into [lo, hi], or None when it is not a finite number (browser input is untrusted)."""
     try:

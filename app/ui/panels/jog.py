@@ -18,7 +18,7 @@ from app.kinematics.jog import AXES, FRAMES, WARN_RATIO, cartesian_step, follow,
 from app.kinematics.transforms import homogeneous, matrix_to_quat, matrix_to_rpy, quat_to_matrix, rpy_to_matrix
 
 from ..state import Snapshot
-from .base import Panel, finite_in, option_key
+from .base import Panel, finite_in, option_key, show
 
 LINEAR_STEPS_MM = ("0.1", "1", "10")
 ANGULAR_STEPS_DEG = ("0.1", "1", "10")
@@ -260,13 +260,13 @@ class JogPanel(Panel):
                 b.visible = ok
             if not ok:
                 fixed.append(label)
-        ratio = manipulability_ratio(robot, q)
+        ratio = manipulability_ratio(robot, q, known=snap.measures(self.index)[0])
         lines = [self.tr("jog.fixed_axes", axes=", ".join(fixed))] if fixed else []
         if ratio < WARN_RATIO:
             lines.append("⚠ " + self.tr("jog.singular", ratio=f"{ratio:.1%}"))
         if self.message:
             lines.append(self.message)
-        self.status.content = "\n\n".join(lines)
+        show(self.status, "\n\n".join(lines))
         if not self.dragging:
             self._place_gizmo()
 

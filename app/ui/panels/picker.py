@@ -10,7 +10,7 @@ from app.robotfile.errors import RobotFileError
 
 from ..i18n import LANGUAGE_NAMES, translate_error
 from ..state import Snapshot
-from .base import Panel, mirror, option_key
+from .base import Panel, mirror, option_key, show
 from .builder import BUILDER_KEY
 
 
@@ -74,13 +74,13 @@ class PickerPanel(Panel):
         if current is not None:
             mirror(self.dropdown, current, snap)
         if snap.error is not None:
-            self.error.content = (
+            text = (
                 "**"
                 + html.escape(self.tr("picker.error"))
                 + "**\n\n```\n"
                 + error_text(self.tr, snap.error).replace("```", "'''")
                 + "\n```"
             )
-            self.error.visible = True
+            show(self.error, text, visible=True)
         else:
-            self.error.visible = False
+            show(self.error, visible=False)

@@ -5,21 +5,21 @@ from __future__ import annotations
 import html
 
 import numpy as np
+import viser
 
 from app.kinematics import Robot, fk
-from app.kinematics.jacobian import task_measures
 from app.kinematics.poses import frame_poses
 from app.kinematics.transforms import matrix_to_rpy
 
 from ..state import Snapshot
-from .base import Panel
+from .base import Panel, show
 
 
 def fmt(values: np.ndarray, digits: int = 3) -> str:
     """Numbers with a fixed number of decimals; a value that rounds to zero is shown as 0, never -0."""
     out = []
-    for v in np.atleast_1d(values):
-        s = f"{float(v):.{digits}f}"
+    for v in np.atleast_1d(np.asarray(values, dtype=np.float64)).tolist():
+        s = f"{v:.{digits}f}"
         out.append(s.lstrip("-") if float(s) == 0 else s)
     return ", ".join(out)
 
@@ -42,46 +42,59 @@ def copy_html(label: str, text: str) -> str:
     )
 
 
+# Inline styles: viser sends the readout as one HTML widget (a markdown table plus a second widget for the copy field
+# cost twice the messages and a markdown parse on every slider move).
+_TABLE = 'style="border-collapse:collapse;width:100%;margin:4px 0"'
+_KEY = 'style="padding:1px 8px 1px 0;opacity:0.7;white-space:nowrap;vertical-align:top"'
+_VALUE = 'style="font-family:monospace;font-size:11px;padding:1px 0;white-space:nowrap"'
+_PRE = 'style="font-size:11px;margin:4px 0;overflow-x:auto"'
+_BOX = 'style="font-size:12px;line-height:1.35"'
+
+
+def rows_html(rows: list[tuple[str, str]]) -> str:
+    """A two-column key/value table (keys and values are escaped)."""
+    body = "".join(f"<tr><td {_KEY}>{html.escape(k)}</td><td {_VALUE}>{html.escape(v)}</td></tr>" for k, v in rows)
+    return f"<table {_TABLE}>{body}</table>"
+
+
 class ReadoutPanel(Panel):
     def build(self, snap: Snapshot) -> None:
-        self.items = []
+        self.items: list[tuple[Robot, viser.GuiHtmlHandle]] = []
         if snap.scene is None:
             return
         gui = self.gui
         self.folder = gui.add_folder(self.tr("readout.title"))
         with self.folder:
             for sr in snap.scene.robots:
-                md = gui.add_markdown("")
-                cp = gui.add_html("")
-                self.items.append((sr.robot, md, cp))
+                self.items.append((sr.robot, gui.add_html("")))
 
     def refresh(self, snap: Snapshot) -> None:
         tr = self.tr
-        for (robot, md, cp), q in zip(self.items, snap.q):
+        for i, ((robot, widget), q) in enumerate(zip(self.items, snap.q)):
             T = fk(robot, q)
             tool = frame_poses(robot, q)[-1]  # position and quaternion in one compiled call
             L = robot.units.length
             p = tool[:3]
             rpy = np.rad2deg(matrix_to_rpy(T))
-            w, c = task_measures(robot, q)
+            w, c = snap.measures(i)
             mask = "".join(ax if m else "·" for ax, m in zip(("x", "y", "z", "rx", "ry", "rz"), robot.task_mask))
-            matrix = "\n".join("  ".join(f"{v:9.4f}" for v in row) for row in T)
-            md.content = "\n".join(
-                [
-                    f"**{html.escape(robot.name)}** — {tr('readout.tool')}",
-                    "",
-                    f"| | |\n|---|---|\n| xyz [{L}] | {fmt(p / robot.units.length_scale, 2 if L == 'mm' else 4)} |",
-                    *([f"| xyz [m] | {fmt(p, 4)} |"] if L != "m" else []),
-                    f"| RPY [°] | {fmt(rpy, 2)} |",
-                    f"| quat wxyz | {fmt(tool[3:], 4)} |",
-                    f"| q | {fmt(robot.to_file_units(q), 2)} |",
-                    f"| {tr('readout.manipulability')} | {w:.4g} |",
-                    f"| {tr('readout.condition')} | {'∞' if not np.isfinite(c) else f'{c:.3g}'} |",
-                    f"| {tr('readout.task_rows')} | {mask}"
-                    + (f" ({tr('readout.derived')})" if robot.task_mask_derived else "")
-                    + " |",
-                    "",
-                    "```\n" + matrix + "\n```",
-                ]
+            rows = [(f"xyz [{L}]", fmt(p / robot.units.length_scale, 2 if L == "mm" else 4))]
+            if L != "m":
+                rows.append(("xyz [m]", fmt(p, 4)))
+            rows += [
+                ("RPY [°]", fmt(rpy, 2)),
+                ("quat wxyz", fmt(tool[3:], 4)),
+                ("q", fmt(robot.to_file_units(q), 2)),
+                (tr("readout.manipulability"), f"{w:.4g}"),
+                (tr("readout.condition"), "∞" if not np.isfinite(c) else f"{c:.3g}"),
+                (tr("readout.task_rows"), mask + (f" ({tr('readout.derived')})" if robot.task_mask_derived else "")),
+            ]
+            matrix = "\n".join("  ".join(f"{v:9.4f}" for v in row) for row in T.tolist())
+            show(
+                widget,
+                f"<div {_BOX}><b>{html.escape(robot.name)}</b> — {html.escape(tr('readout.tool'))}"
+                + rows_html(rows)
+                + f"<pre {_PRE}>{matrix}</pre>"
+                + copy_html(tr("readout.copy"), pose_snippet(robot, q))
+                + "</div>",
             )
-            cp.content = copy_html(tr("readout.copy"), pose_snippet(robot, q))

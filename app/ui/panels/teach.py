@@ -15,7 +15,7 @@ import viser
 from app.kinematics import Robot
 
 from ..state import Snapshot
-from .base import Panel, finite_in, mirror, option_key
+from .base import Panel, finite_in, mirror, option_key, show
 
 STEPS = ("0.1", "1", "10")
 NEAR_LIMIT = 0.05  # fraction of a joint's range that counts as "near its limit"
@@ -181,9 +181,7 @@ class TeachPanel(Panel):
     def refresh(self, snap: Snapshot) -> None:
         for g, q in zip(self.groups, snap.q):
             qf = g.robot.to_file_units(q)
-            for s, v in zip(g.sliders, qf):
-                mirror(s, float(np.clip(v, s.min, s.max)), snap)
+            for s, v in zip(g.sliders, qf.tolist()):
+                mirror(s, min(max(v, s.min), s.max), snap)
             near = near_limits(g.robot, q)
-            g.limits.visible = bool(near)
-            if near:
-                g.limits.content = "⚠ " + self.tr("teach.near_limit", joints=", ".join(near))
+            show(g.limits, "⚠ " + self.tr("teach.near_limit", joints=", ".join(near)) if near else None, bool(near))
