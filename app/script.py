@@ -628,12 +628,12 @@ class View:
         robot: int | None = None,
         timeout: float = BROWSER_TIMEOUT,
     ) -> Path | None:
-        """Write an animated GIF of the path, one frame a row (at most the playback panel's frame cap; longer paths
-        are thinned evenly), each rendered by a connected browser at size (width, height) px from its camera, played
-        at fps. Waits up to timeout s for a browser; raises RuntimeError when none connects. Headless without a
-        browser: prints a note, writes nothing and returns None. Returns the path written."""
+        """Write an animated GIF of the path, one frame a row (at most the playback panel's frame cap for this size;
+        longer paths are thinned evenly), each rendered by a connected browser at size (width, height) px from its
+        camera, played at fps. Waits up to timeout s for a browser; raises RuntimeError when none connects. Headless
+        without a browser: prints a note, writes nothing and returns None. Returns the path written."""
         self._check_open()
-        from app.ui.panels.playback import GIF_FPS_RANGE, GIF_SIZE_RANGE, MAX_GIF_FRAMES, render_gif
+        from app.ui.panels.playback import GIF_FPS_RANGE, GIF_SIZE_RANGE, gif_frame_cap, render_gif
 
         w, h = (int(size[0]), int(size[1]))
         for v in (w, h):
@@ -657,7 +657,7 @@ class View:
         if session is None:
             raise RuntimeError(f"save_gif: the browser at {self.url} disconnected")
         self._stop_animation()
-        rows = np.unique(np.linspace(0, M - 1, min(M, MAX_GIF_FRAMES)).round().astype(int))
+        rows = np.unique(np.linspace(0, M - 1, min(M, gif_frame_cap(w, h))).round().astype(int))
 
         def show(p: float) -> None:
             k = int(rows[int(p)])

@@ -93,6 +93,7 @@ class LoadResult:
     clients: list[ClientRun]
     seconds: float
     connect_seconds: float
+    driven: tuple[float, float] = (math.nan, math.nan)  # perf_counter when the sliders started and when they ended
 
     @property
     def latencies_ms(self) -> np.ndarray:
@@ -240,7 +241,8 @@ async def _drive(
     clock["t0"] = time.perf_counter() + 0.2
     go.set()
     await asyncio.gather(*tasks)
-    return LoadResult(runs, len(plans[0]) / hz if plans else 0.0, connect_s)
+    seconds = len(plans[0]) / hz if plans else 0.0
+    return LoadResult(runs, seconds, connect_s, (clock["t0"], clock["t0"] + seconds))
 
 
 def start_server(robot_file: str, cpus: set[int] | None = None) -> tuple[subprocess.Popen[str], int, list[str]]:
@@ -335,18 +337,29 @@ def main() -> None:
         errors: list[str] = []
     else:
         proc, port, log = start_server(args.robot, server_cpus)
+        samples: list[tuple[float, float]] = []  # (perf_counter, server CPU seconds)
+        sampling = threading.Event()
+
+        def sample() -> None:
+            while not sampling.wait(0.05):
+                samples.append((time.perf_counter(), cpu_seconds(proc.pid)))
+
+        sampler = threading.Thread(target=sample, name="load-cpu-sampler", daemon=True)
+        sampler.start()
         try:
-            cpu0, t0 = cpu_seconds(proc.pid), time.perf_counter()
             result = drive(port, sr.robot, q0, args.clients, args.seconds, args.hz)
-            cpu1, t1 = cpu_seconds(proc.pid), time.perf_counter()
         finally:
+            sampling.set()
+            sampler.join()
             proc.terminate()
             proc.wait(10)
         errors = [line.rstrip() for line in log if ERROR_WORDS.search(line)]
-        answered = max(1, result.latencies_ms.size)
+        t, cpu = np.array(samples).T if samples else (np.zeros(1), np.zeros(1))
+        (a, b), answered = result.driven, max(1, result.latencies_ms.size)
+        used = float(np.interp(b, t, cpu) - np.interp(a, t, cpu))
         print(
-            f"server CPU time: {(cpu1 - cpu0) / (t1 - t0):.0%} of one CPU while driven, "
-            f"{(cpu1 - cpu0) / answered * 1e3:.2f} ms per answered slider message (connecting included)"
+            f"server CPU time while the sliders moved: {used / (b - a):.0%} of one CPU, "
+            f"{used / answered * 1e3:.2f} ms per answered slider message"
         )
     print(result.summary())
     print(f"errors in the server log: {len(errors)}")

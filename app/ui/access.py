@@ -8,9 +8,9 @@ costs a short delay. Roles: "user" (drives its own robot, or the shared one when
 
 from __future__ import annotations
 
+import asyncio
 import hmac
 import threading
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -18,7 +18,7 @@ import viser
 
 from .i18n import Translator
 
-FAIL_DELAY = 1.0  # seconds a wrong password costs (slows guessing; per attempt, in that browser's callback thread)
+FAIL_DELAY = 1.0  # seconds a wrong password costs (slows guessing: one attempt at a time per browser)
 MAX_PASSWORD = 256  # characters: anything longer is refused unread
 
 
@@ -68,7 +68,7 @@ class SignInBox:
         presenter_only: bool = False,
     ) -> None:
         self.client, self.access, self.tr, self.on_success = client, access, tr, on_success
-        self._lock = threading.Lock()
+        self._busy = False
         self._done = False
         gui = client.gui
         title = tr("access.presenter_title") if presenter_only else tr("access.title")
@@ -79,22 +79,24 @@ class SignInBox:
             self.password = gui.add_text(tr("access.password"), "", hint=tr("access.password_hint"))
             self.button = gui.add_button(tr("access.sign_in"))
             self.status = gui.add_markdown("")
-        self.button.on_click(lambda e: self._submit())
+        self.button.on_click(self._submit)
 
-    def _submit(self) -> None:
-        if not self._lock.acquire(blocking=False):  # one attempt at a time per browser
+    async def _submit(self, event: viser.GuiEvent) -> None:
+        """A click, on viser's event loop: a wrong password waits out its delay there (asyncio.sleep), so a room of
+        guessing browsers holds none of viser's worker threads, which every other tab's callbacks need."""
+        if self._busy or self._done:  # one attempt at a time per browser; the loop runs one callback at a time
             return
+        self._busy = True
         try:
-            if self._done:
-                return
             role = self.access.check(self.password.value)
             self.password.value = ""
             if role is None:
-                time.sleep(FAIL_DELAY)
+                await asyncio.sleep(FAIL_DELAY)
                 self.status.content = self.tr("access.wrong")
                 return
             self._done = True
             self.folder.remove()
         finally:
-            self._lock.release()
-        self.on_success(role)
+            self._busy = False
+        # building the pendant takes tens of milliseconds: not on the loop that serves every tab
+        threading.Thread(target=self.on_success, args=(role,), name="pendant-sign-in", daemon=True).start()

@@ -49,22 +49,37 @@ class Library:
         lib.scan()
         return lib
 
-    def _files(self) -> list[Path]:
-        files: list[Path] = []
+    def _keyed_files(self) -> list[tuple[str, Path]]:
+        """Every robot file under the roots with its picker key: the path relative to its directory root (a file given
+        by itself: its name). A key an earlier root already has gets the later root's folder name in front
+        ("data/scara.yaml"), so a user's file in the /data volume never hides a baked-in robot of the same name, nor
+        takes turns with it at every scan."""
+        out: list[tuple[str, Path]] = []
+        used: set[str] = set()
         for root in self.roots:
             if root.is_dir():
-                files += sorted(
+                files = sorted(
                     p for p in root.rglob("*") if p.suffix.lower() in SUFFIXES and not _is_sidecar(p) and p.is_file()
                 )
-            elif root.exists():
-                files.append(root)
-        return files
+            else:
+                files = [root] if root.exists() else []
+            for path in files:
+                key = path.relative_to(root).as_posix() if root.is_dir() else path.name
+                if key in used:
+                    folder = root if root.is_dir() else root.parent
+                    key = f"{folder.name}/{key}"
+                    base, n = key, 2
+                    while key in used:
+                        key, n = f"{base} ({n})", n + 1
+                used.add(key)
+                out.append((key, path))
+        return out
 
-    def _key(self, path: Path) -> str:
-        for root in self.roots:
-            if root.is_dir() and path.is_relative_to(root):
-                return path.relative_to(root).as_posix()
-        return path.name
+    def entry_at(self, path: Path) -> Entry | None:
+        """The entry of the file at path (after a scan has seen it), or None."""
+        resolved = path.resolve()
+        with self._lock:
+            return next((e for e in self.entries.values() if not e.memory and e.path.resolve() == resolved), None)
 
     def root_of(self, path: Path) -> Path:
         """The served directory a file lies in (URDF meshes must resolve inside it); a single file: its folder."""
@@ -88,8 +103,7 @@ class Library:
         """Load new and changed files, drop deleted ones; returns the entries that changed."""
         changed: list[Entry] = []
         seen: set[str] = set()
-        for path in self._files():
-            key = self._key(path)
+        for key, path in self._keyed_files():
             seen.add(key)
             try:
                 mtime = path.stat().st_mtime_ns / 1e9
@@ -97,7 +111,7 @@ class Library:
                 continue
             with self._lock:
                 entry = self.entries.get(key)
-                if entry is None:
+                if entry is None or entry.path != path:  # new, or the key now names another file
                     entry = self.entries[key] = Entry(key, path)
                 elif entry.mtime == mtime:
                     continue

@@ -85,3 +85,42 @@ def test_check_is_exact() -> None:
     a = access.Access("pw", "boss")
     assert a.check("pw") == "watcher" and a.check("boss") == "presenter"
     assert a.check("pw ") is None and a.check(None) is None and a.check("x" * 10_000) is None
+
+
+def test_guessing_browsers_hold_no_worker_threads(monkeypatch: pytest.MonkeyPatch) -> None:
+    """40 browsers guessing at once (more than viser's 32 worker threads) wait out their delay without a thread:
+    a signed-in tab's button, a callback on those workers, still answers at once, and every guess still costs the
+    full delay."""
+    monkeypatch.setattr(access, "FAIL_DELAY", 3.0)
+    s = PendantServer([ROBOTS], port=0, watch=False, password="s3cret", default="scara.yaml")
+    guessers: list[WireClient] = []
+    try:
+        me = WireClient(s.port)
+        assert me.wait_for(lambda: "Password" in labels(me))
+        sign_in(me, "s3cret")
+        assert wait_until(lambda: len(s.sessions) == 1)
+        assert me.wait_for(lambda: "Pose" in labels(me))
+        session = next(iter(s.sessions.values()))
+        robot = session.snapshot.scene.robots[0].robot
+        session.set_q(0, np.array(robot.home) + 0.1)
+        guessers = [WireClient(s.port) for _ in range(40)]
+        for g in guessers:
+            assert g.wait_for(lambda g=g: "Password" in labels(g))
+            g.set_gui(g.find_gui("Password"), "guess")
+        time.sleep(0.2)
+        t_guess = time.monotonic()
+        for g in guessers:
+            g.click(g.find_gui("Sign in"))
+        time.sleep(0.3)  # every guess is waiting out its delay now
+        t0 = time.monotonic()
+        me.click(me.find_gui("Pose"), "Home")
+        assert wait_until(lambda: np.allclose(session.state.snapshot().q[0], robot.home), timeout=1.5)
+        assert time.monotonic() - t0 < 1.5
+        for g in guessers:
+            assert g.wait_for(lambda g=g: any("Wrong password" in str(p.get("_markdown", "")) for p in g.gui.values()))
+        assert time.monotonic() - t_guess >= 3.0
+        assert len(s.sessions) == 1
+    finally:
+        for g in guessers:
+            g.close()
+        s.stop()

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import shutil
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -12,6 +13,7 @@ import numpy as np
 import pytest
 
 from app.robotfile.program import Program, load_program
+from app.ui.panels import playback
 from app.ui.panels.playback import PlaybackPanel, Player
 from app.ui.panels.program import MAX_UPLOAD_BYTES, ProgramPanel
 from app.ui.server import PendantServer
@@ -277,3 +279,57 @@ def test_record_rename_reorder_delete(server: PendantServer) -> None:
     assert [w.name for w in doc.waypoints] == ["goal", "p1"]
     client.click(uuid_group, "not an option")  # ignored
     client.close()
+
+
+# --- GIF memory budget ------------------------------------------------------------------------------------------------
+def test_gif_frames_fit_the_memory_budget() -> None:
+    assert playback.gif_frame_cap(1024, 1024) == 30  # 96 MB / 3 MB a frame
+    assert playback.gif_frame_cap(64, 64) == playback.MAX_GIF_FRAMES
+    for w, h in [(64, 64), (480, 360), (1024, 768), (1024, 1024)]:
+        assert 2 <= playback.gif_frame_cap(w, h) * 3 * w * h <= max(playback.GIF_MEMORY, 2 * 3 * w * h)
+    # a 4 s motion at 10 frames per s: 41 frames when they fit, thinned and played slower when not
+    positions, fps = playback.gif_positions(4.0, 10, 480, 360)
+    assert len(positions) == 41 and fps == 10 and positions[-1] == pytest.approx(4.0)
+    positions, fps = playback.gif_positions(4.0, 10, 1024, 1024)
+    assert len(positions) == 30 and positions[-1] == pytest.approx(4.0) and fps == pytest.approx(29 / 4.0)
+    with pytest.raises(ValueError, match="memory budget"):
+        playback.render_gif(None, lambda p: None, [0.0] * 31, 1024, 1024, 10)  # type: ignore[arg-type]
+
+
+class SlowBrowser:
+    """A client whose renders block until released: to see how many recordings run at once."""
+
+    def __init__(self, gate: threading.Event, busy: list[int], peak: list[int], lock: threading.Lock) -> None:
+        self.gate, self.busy, self.peak, self.lock = gate, busy, peak, lock
+
+    def flush(self) -> None:
+        pass
+
+    def get_render(self, height: int, width: int, timeout: float) -> np.ndarray:
+        with self.lock:
+            self.busy[0] += 1
+            self.peak[0] = max(self.peak[0], self.busy[0])
+        self.gate.wait(10)
+        with self.lock:
+            self.busy[0] -= 1
+        return np.zeros((height, width, 3), dtype=np.uint8)
+
+
+def test_at_most_two_gif_recordings_at_once() -> None:
+    gate, lock = threading.Event(), threading.Lock()
+    busy, peak, waited, results = [0], [0], [], []
+    browser = SlowBrowser(gate, busy, peak, lock)
+
+    def record(k: int) -> None:
+        data = playback.render_gif(browser, lambda p: None, [0.0, 1.0], 64, 64, 5, waiting=lambda: waited.append(k))  # type: ignore[arg-type]
+        results.append(data)
+
+    threads = [threading.Thread(target=record, args=(k,)) for k in range(5)]
+    for t in threads:
+        t.start()
+    assert wait_until(lambda: len(waited) == 3)  # two record, three queue (and are told so, once each)
+    assert peak[0] <= 2
+    gate.set()
+    for t in threads:
+        t.join(20)
+    assert peak[0] == 2 and len(results) == 5 and all(r is not None and r[:6] == b"GIF89a" for r in results)

@@ -568,9 +568,7 @@ class BuilderPanel(Panel):
             return
         lib = self.session.server.library
         lib.scan()  # the new file appears in the robot picker
-        resolved = path.resolve()
-        entries = [lib.get(k) for k in lib.keys()]
-        entry = next((x for x in entries if x is not None and x.path.resolve() == resolved), None)
+        entry = lib.entry_at(path)
         with doc.lock:
             doc.confirm = None
             doc.notice = ("builder.saved", {"name": name})

@@ -100,12 +100,9 @@ class MatlabImportPanel(Panel):
             self.report.content += "\n\n" + self.tr("matlab.saved", names=", ".join(n for n, _ in files))
         lib = self.session.server.library
         lib.scan()
-        main = written[0].resolve()
-        for key in lib.keys():
-            entry = lib.get(key)
-            if entry is not None and entry.path.resolve() == main:
-                self.session.server.select(self.session, entry)
-                return
+        entry = lib.entry_at(written[0])
+        if entry is not None:
+            self.session.server.select(self.session, entry)
 
     def _free_files(self, folder: Path) -> list[tuple[str, str]]:
         """The files under the first main name (name, name_2, ...) for which none of them exists yet: an import never

@@ -45,6 +45,18 @@ GIF_SIZE_RANGE = (64, 1024)
 GIF_FPS_RANGE = (1, 30)
 MAX_GIF_FRAMES = 300
 GIF_RENDER_TIMEOUT = 20.0  # s to wait for one frame from the browser
+GIF_MEMORY = 96_000_000  # bytes of raw frames (width × height × 3 each) one recording may hold
+# Recordings at once in this process: each holds its frames and keeps a browser rendering, so a class pressing
+# "Record GIF" together queues instead of holding 30 × GIF_MEMORY.
+GIF_SLOTS = threading.BoundedSemaphore(2)
+
+
+def gif_frame_cap(width: int, height: int) -> int:
+    """Frames one recording of width × height px may hold: MAX_GIF_FRAMES, fewer when their raw pixels would pass
+    GIF_MEMORY (a 1024 × 1024 GIF keeps 30 frames)."""
+    return max(2, min(MAX_GIF_FRAMES, GIF_MEMORY // (3 * width * height)))
+
+
 STATE_KEY = "playback"
 SERIES_COLORS = ("#0072b2", "#e69f00", "#009e73", "#cc79a7", "#56b4e9", "#d55e00", "#f0e442", "#000000")
 
@@ -104,6 +116,16 @@ class Player:
         self.speed = min(max(float(speed), SPEED_RANGE[0]), SPEED_RANGE[1])
 
 
+def gif_positions(period: float, fps: float, width: int, height: int) -> tuple[list[float], float]:
+    """(playback positions [s] to render, the frame rate [1/s] to play them at): fps over the whole period, at most
+    gif_frame_cap(width, height) frames; when that thins them, they are played slower, so the GIF lasts the period."""
+    wanted = max(2, math.floor(period * fps + 1e-9) + 1)
+    count = min(wanted, gif_frame_cap(width, height))
+    if count < wanted:
+        fps = (count - 1) / period
+    return [min(k / fps, period) for k in range(count)], fps
+
+
 def render_gif(
     client: viser.ClientHandle,
     show: Callable[[float], object],
@@ -113,11 +135,37 @@ def render_gif(
     fps: float,
     progress: Callable[[float], object] | None = None,
     cancelled: Callable[[], bool] = lambda: False,
+    waiting: Callable[[], object] | None = None,
 ) -> bytes | None:
     """An animated GIF rendered frame by frame in one browser: show(p) puts the scene at each position, the browser
     renders it at width × height px (client.get_render, the viewer's camera), frames play at fps. progress(fraction
-    done) after each frame; returns None when cancelled() turns true. Used by this panel and by app.script.save_gif.
-    Raises what get_render raises (a browser that closed or never answered)."""
+    done) after each frame; returns None when cancelled() turns true. At most len(GIF_SLOTS) recordings run at once:
+    waiting() is called once when this one has to queue. positions: at most gif_frame_cap(width, height). Used by this
+    panel and by app.script.save_gif. Raises what get_render raises (a browser that closed or never answered)."""
+    if len(positions) > gif_frame_cap(width, height):
+        raise ValueError(f"{len(positions)} frames of {width} × {height} px pass the GIF memory budget")
+    while not GIF_SLOTS.acquire(timeout=0.25):
+        if waiting is not None:
+            waiting()
+            waiting = None
+        if cancelled():
+            return None
+    try:
+        return _render_gif(client, show, positions, width, height, fps, progress, cancelled)
+    finally:
+        GIF_SLOTS.release()
+
+
+def _render_gif(
+    client: viser.ClientHandle,
+    show: Callable[[float], object],
+    positions: list[float],
+    width: int,
+    height: int,
+    fps: float,
+    progress: Callable[[float], object] | None,
+    cancelled: Callable[[], bool],
+) -> bytes | None:
     import imageio.v3 as iio
 
     # one render first, discarded: a freshly opened viewer can still be settling its camera on the first frame
@@ -581,13 +629,11 @@ class PlaybackPanel(Panel):
             th.join()
         return th
 
-    def _gif_worker(self, width: int, height: int, fps: int) -> None:
+    def _gif_worker(self, width: int, height: int, fps: float) -> None:
         src = self.source
         if src is None:
             return
-        period = src.timeline.period
-        count = min(MAX_GIF_FRAMES, max(2, math.floor(period * fps + 1e-9) + 1))
-        positions = [min(k / fps, period) for k in range(count)]
+        positions, fps = gif_positions(src.timeline.period, fps, width, height)
         self.progress.value = 0.0
         self.progress.visible = True
         client = self.session.client
@@ -599,8 +645,11 @@ class PlaybackPanel(Panel):
         def progress(fraction: float) -> None:
             self.progress.value = 100.0 * fraction
 
+        def waiting() -> None:
+            self._status("playback.gif_waiting")
+
         try:
-            data = render_gif(client, show, positions, width, height, fps, progress, lambda: self._closed)
+            data = render_gif(client, show, positions, width, height, fps, progress, lambda: self._closed, waiting)
         except Exception as e:  # a tab that closed or never answered: say so, keep the tab usable
             if not self._closed:
                 self._status("playback.gif_failed", reason=str(e) or type(e).__name__)
@@ -611,7 +660,7 @@ class PlaybackPanel(Panel):
         self.last_gif = data
         name = safe_file_name(src.name).removesuffix(".program.yaml")
         client.send_file_download(f"{name}.gif", data)
-        self._status("playback.gif_done", frames=len(positions), kb=f"{len(data) / 1000:.0f}")
+        self._status("playback.gif_done", frames=len(positions), fps=f"{fps:.3g}", kb=f"{len(data) / 1000:.0f}")
         self.progress.visible = False
 
     # --- lifecycle --------------------------------------------------------------------------------------------------

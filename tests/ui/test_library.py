@@ -1,0 +1,44 @@
+"""The served robot files: one picker key per file, even when two served folders hold files of the same name (the
+Docker image serves its baked-in robots/ and the /data volume side by side)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from app.ui.library import Library
+
+from .conftest import ROBOTS
+
+
+def test_same_name_in_two_roots_gets_two_keys(tmp_path: Path) -> None:
+    baked, data = tmp_path / "robots", tmp_path / "data"
+    baked.mkdir()
+    data.mkdir()
+    shutil.copy(ROBOTS / "scara.yaml", baked / "scara.yaml")
+    shutil.copy(ROBOTS / "fanuc.yaml", data / "scara.yaml")  # the user's own file, under a baked-in name
+    lib = Library.from_paths([baked, data])
+    assert lib.keys() == ["data/scara.yaml", "scara.yaml"]
+    mine, baked_entry = lib.get("data/scara.yaml"), lib.get("scara.yaml")
+    assert mine is not None and baked_entry is not None
+    assert mine.path == data / "scara.yaml" and baked_entry.path == baked / "scara.yaml"
+    assert mine.scene is not None and mine.scene.robots[0].robot.n == 6  # the FANUC copy
+    assert baked_entry.scene is not None and baked_entry.scene.robots[0].robot.n == 4
+    # neither hides the other nor takes turns with it: a scan with nothing edited changes nothing
+    assert lib.scan() == [] and lib.scan() == []
+    assert lib.entry_at(data / "scara.yaml") is mine and lib.entry_at(baked / "scara.yaml") is baked_entry
+
+
+def test_a_key_that_moves_to_another_file_is_reloaded(tmp_path: Path) -> None:
+    baked, data = tmp_path / "robots", tmp_path / "data"
+    baked.mkdir()
+    data.mkdir()
+    shutil.copy(ROBOTS / "scara.yaml", baked / "scara.yaml")
+    shutil.copy(ROBOTS / "fanuc.yaml", data / "scara.yaml")
+    lib = Library.from_paths([baked, data])
+    (baked / "scara.yaml").unlink()  # the plain key now belongs to the user's file
+    changed = lib.scan()
+    entry = lib.get("scara.yaml")
+    assert entry is not None and entry.path == data / "scara.yaml" and entry in changed
+    assert entry.scene is not None and entry.scene.robots[0].robot.n == 6
+    assert lib.keys() == ["scara.yaml"]
