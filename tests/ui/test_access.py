@@ -62,10 +62,17 @@ def test_presenter_drives_watchers_only_watch() -> None:
         time.sleep(0.3)
         np.testing.assert_array_equal(ws.state.snapshot().q[0], before)
         presenter, ps = connect(s)
+        watching_j1 = presenter.find_gui("J1")  # it watches until it signs in
         sign_in(presenter, "teach")
         assert wait_until(lambda: ps.role == "presenter")
-        assert presenter.wait_for(lambda: any(lab.startswith("J1") for lab in labels(presenter)))
-        time.sleep(0.2)
+
+        def rebuilt() -> bool:  # the widgets were made again with the presenter's rights: a new J1 slider
+            try:
+                return presenter.find_gui("J1") != watching_j1
+            except KeyError:
+                return False
+
+        assert presenter.wait_for(rebuilt)
         presenter.set_gui(presenter.find_gui("J1"), 33.0)
         assert wait_until(lambda: abs(ws.state.snapshot().q[0][0] - math.radians(33)) < 1e-12)
         uuid = watcher.find_gui("J1")
