@@ -170,7 +170,7 @@ async def _drive(
     ready = [asyncio.Event() for _ in runs]
     go = asyncio.Event()
     period = 1.0 / hz
-    clock: dict[str, float] = {}
+    t0 = math.nan  # when the first slider message is due: set just before `go`
 
     async def client(c: int) -> None:
         run, slider = runs[c], None
@@ -204,7 +204,7 @@ async def _drive(
                 reader = asyncio.create_task(read())
                 await go.wait()
                 for k, (deg, exp) in enumerate(plans[c]):
-                    delay = clock["t0"] + (c / len(runs)) * period + k * period - time.perf_counter()
+                    delay = t0 + (c / len(runs)) * period + k * period - time.perf_counter()
                     if delay > 0:
                         await asyncio.sleep(delay)  # pacing the load, not a wait for a result
                     run.pending.append((time.perf_counter(), exp))
@@ -238,11 +238,11 @@ async def _drive(
         await asyncio.gather(*tasks, return_exceptions=True)
         return LoadResult(runs, 0.0, time.perf_counter() - t_connect)
     connect_s = time.perf_counter() - t_connect
-    clock["t0"] = time.perf_counter() + 0.2
+    t0 = time.perf_counter() + 0.2
     go.set()
     await asyncio.gather(*tasks)
     seconds = len(plans[0]) / hz if plans else 0.0
-    return LoadResult(runs, seconds, connect_s, (clock["t0"], clock["t0"] + seconds))
+    return LoadResult(runs, seconds, connect_s, (t0, t0 + seconds))
 
 
 def start_server(robot_file: str, cpus: set[int] | None = None) -> tuple[subprocess.Popen[str], int, list[str]]:

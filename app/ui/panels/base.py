@@ -43,7 +43,7 @@ def mirror(handle: Any, value: Any, snap: Snapshot) -> None:
 
 
 def show(handle: Any, content: str | None = None, visible: bool | None = None) -> None:
-    """Set a markdown or HTML widget's content and visibility, each only when it changes: a refresh runs on every
+    """Set a widget's content (markdown or HTML) and visibility, each only when it changes: a refresh runs on every
     slider message, and every property set costs viser a cast and a comparison (about 15 µs) even when it sends
     nothing."""
     if visible is not None and handle.visible != visible:

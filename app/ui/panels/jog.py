@@ -256,8 +256,7 @@ class JogPanel(Panel):
         fixed = []
         allowed = movable_axes(robot, q, frame)  # type: ignore[arg-type]
         for b, label, ok in zip(self.axis_buttons.values(), AXIS_LABELS, allowed):
-            if b.visible != ok:
-                b.visible = ok
+            show(b, visible=ok)
             if not ok:
                 fixed.append(label)
         ratio = manipulability_ratio(robot, q, known=snap.measures(self.index)[0])
