@@ -54,6 +54,7 @@ def startup_seconds() -> float:
 
 def slider_latency(moves: int) -> np.ndarray:
     from app.kinematics import fk
+    from app.ui.scene import tool_node
     from app.ui.server import PendantServer
     from app.ui.wsclient import WireClient
 
@@ -63,14 +64,14 @@ def slider_latency(moves: int) -> np.ndarray:
         client.wait_for(lambda: any(p.get("label", "").startswith("J1") for p in client.gui.values()))
         robot = next(iter(server.sessions.values())).snapshot.scene.robots[0].robot
         uuid = client.find_gui("J1")
-        node = f"/pendant/r0/f{len(robot.joints) + 1}"
+        node = tool_node(robot)
         out = []
         for k in range(moves):
             deg = -170.0 + (k * 7.3) % 340.0
             target = fk(robot, np.array([math.radians(deg), 0, 0, 0]))[:3, 3]
             t0 = time.perf_counter()
             client.set_gui(uuid, deg)
-            ok = client.wait_for(lambda t=target: np.allclose(client.positions.get(node, (9, 9, 9)), t, atol=1e-6), 5)
+            ok = client.wait_drawn(node, target, atol=1e-6, timeout=5)
             assert ok, "the scene did not follow the slider"
             out.append(time.perf_counter() - t0)
         client.close()

@@ -1,13 +1,15 @@
 """A classroom on loopback: N wire-protocol clients each drive their own J1 slider at a fixed rate, and every client's
 scene must follow its own slider.
 
-Each client sends J1 values as a browser does (GuiUpdateMessage) and watches the SetPositionMessage of its tool frame.
-An update is matched to the oldest outstanding slider message whose forward kinematics it equals (1e-5 m); the time
-between the two is the latency. An update that matches nothing this client sent is a "foreign" one (another tab's
-state leaking in), a slider message never answered is "lost" (or "coalesced" when a newer one was answered first),
-and each client's last tool position must equal fk of the last value it sent. Every frame carries the server's send
-time (viser stamps it with time.perf_counter(), the machine's monotonic clock), so each latency is also split into the
-server's part (slider sent → answer sent) and the part spent reaching and being read by the client process.
+Each client sends J1 values as a browser does (GuiUpdateMessage) and, as a browser draws it, composes its tool frame's
+world position from the poses of the tool node and its ancestors (SetPositionMessage / SetOrientationMessage; the link
+frames nest as the chain does, so a J1 move re-sends one node). An update is matched to the oldest outstanding slider
+message whose forward kinematics it equals (1e-5 m); the time between the two is the latency. An update that matches
+nothing this client sent is a "foreign" one (another tab's state leaking in), a slider message never answered is
+"lost" (or "coalesced" when a newer one was answered first), and each client's last tool position must equal fk of
+the last value it sent. Every frame carries the server's send time (viser stamps it with time.perf_counter(), the
+machine's monotonic clock), so each latency is also split into the server's part (slider sent → answer sent) and the
+part spent reaching and being read by the client process.
 
     python benchmarks/load_test.py [--clients 30] [--seconds 30] [--hz 10] [--pin] [--probe 3] [--in-process]
 
@@ -44,7 +46,9 @@ if str(ROOT) not in sys.path:  # run as a script from anywhere
     sys.path.insert(0, str(ROOT))
 
 from app.kinematics import Robot, fk  # noqa: E402
+from app.kinematics.poses import compose_poses  # noqa: E402
 from app.robotfile import load_scene  # noqa: E402
+from app.ui.scene import tool_node  # noqa: E402
 from app.ui.wsclient import camera_message, decode_frame, subprotocol  # noqa: E402
 
 ATOL_M = 1e-5
@@ -135,16 +139,15 @@ def j1_degrees(client: int, k: int) -> float:
     return round(-150.0 + (client * 37.3 + k * 11.3 + 0.1) % 300.0, 1)
 
 
-def drive(
-    port: int, robot: Robot, q0: np.ndarray, clients: int, seconds: float, hz: float, tool_node: str | None = None
-) -> LoadResult:
+def drive(port: int, robot: Robot, q0: np.ndarray, clients: int, seconds: float, hz: float) -> LoadResult:
     """Connect `clients` websocket clients to the server on `port`, drive J1 at `hz` for `seconds` each (phases spread
     over one period), and collect what they saw. q0: the robot's start pose [rad | m] (the other joints stay there).
 
     All clients run on one asyncio loop in this thread, each frame timestamped as it arrives and decoded at once: the
     measuring side holds no locks and starts no threads, so its own scheduling adds as little as it can to the
     figures (in a classroom every browser has its own machine)."""
-    node = tool_node or f"/pendant/r0/f{len(robot.joints) + 1}"
+    parts = tool_node(robot).strip("/").split("/")
+    chain = tuple("/" + "/".join(parts[: k + 1]) for k in range(len(parts)))  # the tool node and its ancestors
     steps = math.ceil(seconds * hz - 1e-9)  # as many as fit in `seconds` at `hz`
 
     def expected(c: int, k: int) -> tuple[float, ...]:
@@ -155,7 +158,7 @@ def drive(
     plans = [[(j1_degrees(c, k), expected(c, k)) for k in range(steps)] for c in range(clients)]
     home = tuple(float(x) for x in fk(robot, q0)[:3, 3])
     runs = [ClientRun(i) for i in range(clients)]
-    return asyncio.run(_drive(port, runs, plans, home, node, hz))
+    return asyncio.run(_drive(port, runs, plans, home, chain, hz))
 
 
 async def _drive(
@@ -163,7 +166,7 @@ async def _drive(
     runs: list[ClientRun],
     plans: list[list[tuple[float, tuple[float, ...]]]],
     home: tuple[float, ...],
-    node: str,
+    chain: tuple[str, ...],
     hz: float,
 ) -> LoadResult:
     t_connect = time.perf_counter()
@@ -183,21 +186,31 @@ async def _drive(
 
                 async def read() -> None:
                     nonlocal slider
+                    poses = {name: [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0] for name in chain}  # in the parent frame
                     async for raw in ws:
                         t = time.perf_counter()
                         if not isinstance(raw, bytes):
                             continue
                         frame = decode_frame(raw, dctx)
+                        moved = False
                         for m in frame.messages:
-                            kind = m.get("type", "")
-                            if kind == "SetPositionMessage" and m["name"] == node:
-                                p = tuple(m["position"])
-                                if go.is_set():
-                                    run.on_position(p, t, frame.sent_at)
-                                else:
-                                    run.position = p
+                            kind, name = m.get("type", ""), m.get("name")
+                            if name in poses:
+                                props = m.get("props", m)  # a node's creation carries its pose in props
+                                if "position" in props:
+                                    poses[name][:3] = props["position"]
+                                    moved = True
+                                if "wxyz" in props:
+                                    poses[name][3:] = props["wxyz"]
+                                    moved = True
                             elif kind == "GuiSliderMessage" and str(m["props"].get("label", "")).startswith("J1"):
                                 slider = m["uuid"]
+                        if moved:
+                            p = tuple(float(x) for x in compose_poses(list(poses.values()))[:3])
+                            if go.is_set():
+                                run.on_position(p, t, frame.sent_at)
+                            else:
+                                run.position = p
                         if not go.is_set() and slider is not None and _near(run.position, home):
                             ready[c].set()  # the first render has arrived: what comes next answers our sliders
 

@@ -29,6 +29,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from app.kinematics import fk  # noqa: E402
+from app.ui.scene import tool_node  # noqa: E402
 from app.ui.server import PendantServer  # noqa: E402
 from app.ui.wsclient import WireClient  # noqa: E402
 
@@ -66,7 +67,7 @@ def cycle(server: PendantServer, k: int, moves: int = 3) -> None:
         scene = session.snapshot.scene
         assert scene is not None
         robot = scene.robots[0].robot
-        node = f"/pendant/r0/f{len(robot.joints) + 1}"
+        node = tool_node(robot)
         uuid = client.find_gui("J1")
         q = np.array(session.state.snapshot().q[0])
         del session, scene
@@ -75,7 +76,7 @@ def cycle(server: PendantServer, k: int, moves: int = 3) -> None:
             q[0] = math.radians(deg)
             target = fk(robot, q)[:3, 3]
             client.set_gui(uuid, deg)
-            if not client.wait_for(lambda t=target: np.allclose(client.positions.get(node, (9e9,) * 3), t, atol=1e-5)):
+            if not client.wait_drawn(node, target):
                 raise RuntimeError(f"cycle {k}: the scene did not follow J1 = {deg}")
     finally:
         client.close()

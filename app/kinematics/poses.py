@@ -11,16 +11,19 @@ import math
 
 import numpy as np
 from numba import njit
+from numpy.typing import ArrayLike
 
 from . import _kernels
 from .chain import Array, Robot
 from .fk import _as_q, _packed
+from .transforms import homogeneous, matrix_to_quat, quat_to_matrix
 
 
 @njit(cache=True)
 def _frames_pose7(P, parent, BT, q, tip, relative, out):  # pragma: no cover - compiled
     """out (nj + 2, 7) <- [x, y, z, qw, qx, qy, qz] of base, frames 1..nj and the tool (Shepperd's method, w >= 0);
-    with relative, frames 1..nj are given in their parent frame (base and tool stay in the world)."""
+    with relative, frames 1..nj are given in their parent's frame and the tool in the tip's (the base stays in the
+    world)."""
     nj = P.shape[0]
     W = np.empty((nj + 2, 4, 4))
     _kernels.fk_all(P, parent, BT, q, W)
@@ -46,6 +49,9 @@ def _frames_pose7(P, parent, BT, q, tip, relative, out):  # pragma: no cover - c
             for r in range(3):
                 for c in range(4):
                     F[k, r, c] = T[r, c]
+        for r in range(3):
+            for c in range(4):
+                F[nj + 1, r, c] = BT[1, r, c]  # the tool in the tip frame: constant
     for k in range(nj + 2):
         m00, m01, m02 = F[k, 0, 0], F[k, 0, 1], F[k, 0, 2]
         m10, m11, m12 = F[k, 1, 0], F[k, 1, 1], F[k, 1, 2]
@@ -72,8 +78,8 @@ def _frames_pose7(P, parent, BT, q, tip, relative, out):  # pragma: no cover - c
 
 def frame_poses(robot: Robot, q: Array, relative: bool = False) -> Array:
     """(nj + 2, 7): position [m] and unit quaternion (w x y z, w >= 0) of each frame fk_frames(robot, q) returns;
-    q (n,) [rad | m]. relative=True gives frames 1..nj in their parent's frame (a scene graph of nested nodes, where a
-    moved joint changes one node), the base and the tool still in the world."""
+    q (n,) [rad | m]. relative=True gives frames 1..nj in their parent's frame and the tool in the tip's (a scene graph
+    of nested nodes, where a moved joint changes one node and the tool none), the base still in the world."""
     qa = _as_q(robot, q)
     if qa.ndim != 1:
         raise ValueError(f"{robot.name}: frame_poses takes one configuration (n,), got shape {qa.shape}")
@@ -82,3 +88,13 @@ def frame_poses(robot: Robot, q: Array, relative: bool = False) -> Array:
     out = np.empty((len(robot.joints) + 2, 7))
     _frames_pose7(P, c.parent, BT, np.ascontiguousarray(qa), robot.tip, relative, out)
     return out
+
+
+def compose_poses(poses: ArrayLike) -> Array:
+    """(7,): the pose in the world of the last of a chain of nested poses (k, 7), each [x y z qw qx qy qz] in the frame
+    of the one before it (the first in the world), as frame_poses(relative=True) gives them along a path."""
+    P = np.asarray(poses, dtype=np.float64).reshape(-1, 7)
+    T = np.eye(4)
+    for pose in P:
+        T = T @ homogeneous(quat_to_matrix(pose[3:]), pose[:3])
+    return np.concatenate([T[:3, 3], matrix_to_quat(T)])

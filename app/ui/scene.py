@@ -14,7 +14,7 @@ import viser
 
 from app.geometry import link_radius, merged_by_frame, primitive_mesh, robot_shapes, robot_size
 from app.kinematics import Robot, convert
-from app.kinematics.poses import frame_poses
+from app.kinematics.poses import compose_poses, frame_poses
 from app.kinematics.transforms import matrix_to_quat
 from app.robotfile.scene import Scene
 
@@ -73,6 +73,22 @@ def _place(handles: list[viser.FrameHandle], poses: np.ndarray, sent: dict[int, 
         sent[id(handle)] = key
         handle.position = pose[:3]
         handle.wxyz = pose[3:]
+
+
+def frame_nodes(robot: Robot, base: str) -> list[str]:
+    """Scene node names of a robot's base frame, link frames 1..nj and tool frame, drawn under `base`. Link frames nest
+    as the chain does and the tool sits under the tip's frame, each placed in its parent (frame_poses(relative=True)),
+    so moving one joint re-sends one node and the tool none."""
+    node = [f"{base}/f0"]
+    for i, j in enumerate(robot.joints):
+        node.append(f"{node[j.parent + 1]}/f{i + 1}")
+    node.append(f"{node[robot.tip + 1]}/f{len(robot.joints) + 1}")
+    return node
+
+
+def tool_node(robot: Robot, i: int = 0, root: str = "/pendant") -> str:
+    """The scene node name of robot i's tool frame."""
+    return frame_nodes(robot, f"{root}/r{i}")[-1]
 
 
 def dh_label(robot: Robot, i: int, tr: Translator) -> str:
@@ -152,12 +168,7 @@ class SceneView:
         api, base = self.api, f"{self.root}/r{i}"
         r = link_radius(robot)
         nj = len(robot.joints)
-        # Link frames are nested as the chain is (frame i under its parent's frame), each placed relative to its
-        # parent, so moving one joint re-sends one node. The base and the tool frame sit in the world.
-        node = [f"{base}/f0"]
-        for i, j in enumerate(robot.joints):
-            node.append(f"{node[j.parent + 1]}/f{i + 1}")
-        node.append(f"{base}/f{nj + 1}")
+        node = frame_nodes(robot, base)
         frames = [
             api.add_frame(node[k], show_axes=False, axes_length=6 * r, axes_radius=0.3 * r) for k in range(nj + 1)
         ]
@@ -237,8 +248,12 @@ class SceneView:
                 _place(n.dh_frames, frame_poses(n.dh_other, q), self._sent)
 
     def tool_pose(self, i: int) -> tuple[np.ndarray, np.ndarray]:
-        """(position (3,), wxyz (4,)) of robot i's drawn tool frame, as last sent."""
-        return np.asarray(self.robots[i].tool.position), np.asarray(self.robots[i].tool.wxyz)
+        """(position (3,) [m], wxyz (4,)) in the world of robot i's drawn tool frame: its nodes' poses as last sent,
+        composed from the base along the tip's path."""
+        n = self.robots[i]
+        chain = [n.frames[0], *(n.frames[k + 1] for k in n.robot.tip_path), n.tool]
+        pose = compose_poses([[*h.position, *h.wxyz] for h in chain])
+        return pose[:3], pose[3:]
 
 
 def _nice(x: float) -> float:

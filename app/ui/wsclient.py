@@ -19,13 +19,17 @@ import viser
 import websockets
 import zstandard
 
+from app.kinematics.poses import compose_poses
+
 
 class WireClient:
     """Connect to ws://host:port in a background thread; read `positions`, `gui`, wait with `wait_for`."""
 
     def __init__(self, port: int, host: str = "127.0.0.1") -> None:
         self.url = f"ws://{host}:{port}"
+        # the latest pose of every scene node in its parent's frame, as sent (world_position composes them)
         self.positions: dict[str, tuple[float, ...]] = {}
+        self.orientations: dict[str, tuple[float, ...]] = {}
         self.position_times: dict[str, float] = {}
         self.gui: dict[str, dict[str, Any]] = {}  # uuid -> latest props (label, value, ...)
         self.types: dict[str, int] = {}
@@ -35,9 +39,6 @@ class WireClient:
         self._transfers: dict[str, dict[str, Any]] = {}
         self.nodes: dict[str, dict[str, Any]] = {}  # scene node name -> its creation message (type, owner, props)
         self.errors: list[BaseException] = []
-        # called as on_position(node name, position, arrival time [perf_counter s]) for every SetPositionMessage, in the
-        # client's thread (keep it cheap): load benchmarks time each update with it
-        self.on_position: Callable[[str, tuple[float, ...], float], None] | None = None
         self._cond = threading.Condition()
         self._loop = asyncio.new_event_loop()
         self._ws: Any = None
@@ -102,6 +103,29 @@ class WireClient:
                     return uuid
         raise KeyError(label_prefix)
 
+    def world_position(self, name: str) -> np.ndarray | None:
+        """(3,) [m]: where node `name` is drawn in the world, its own and every ancestor's pose (as sent) composed as
+        viser nests nodes by name ("/a/b" is the parent of "/a/b/c"); None until the node's position has arrived."""
+        with self._cond:
+            if name not in self.positions:
+                return None
+            parts = name.strip("/").split("/")
+            paths = ["/" + "/".join(parts[: k + 1]) for k in range(len(parts))]
+            chain = [
+                [*self.positions.get(p, (0.0, 0.0, 0.0)), *self.orientations.get(p, (1.0, 0.0, 0.0, 0.0))]
+                for p in paths
+            ]
+        return compose_poses(chain)[:3]
+
+    def wait_drawn(self, name: str, target: Any, atol: float = 1e-5, timeout: float = 10.0) -> bool:
+        """Wait until scene node `name` is drawn at world position target (3,) [m]; False on timeout."""
+
+        def there() -> bool:
+            p = self.world_position(name)
+            return p is not None and bool(np.allclose(p, target, atol=atol))
+
+        return self.wait_for(there, timeout)
+
     def wait_for(self, predicate: Callable[[], bool], timeout: float = 10.0) -> bool:
         deadline = time.monotonic() + timeout
         with self._cond:
@@ -154,13 +178,15 @@ class WireClient:
                     self.nodes[m["name"]] = m
                     if "position" in m["props"]:
                         self.positions[m["name"]] = tuple(m["props"]["position"])
+                    if "wxyz" in m["props"]:
+                        self.orientations[m["name"]] = tuple(m["props"]["wxyz"])
                 elif kind == "RemoveSceneNodeMessage":
                     self.nodes.pop(m.get("name", ""), None)
                 if kind == "SetPositionMessage":
                     self.positions[m["name"]] = tuple(m["position"])
                     self.position_times[m["name"]] = now
-                    if self.on_position is not None:
-                        self.on_position(m["name"], self.positions[m["name"]], now)
+                elif kind == "SetOrientationMessage":
+                    self.orientations[m["name"]] = tuple(m["wxyz"])
                 elif kind == "ResetGuiMessage":
                     self.gui.clear()
                 elif kind.startswith("Gui") and "uuid" in m and "props" in m:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from app.kinematics import fk_frames
-from app.kinematics.poses import frame_poses
+from app.kinematics.poses import compose_poses, frame_poses
 from app.kinematics.transforms import homogeneous, inv, matrix_to_quat, quat_to_matrix
 from app.robotfile import load_robot
 
@@ -29,5 +29,10 @@ def test_world_and_relative_poses(name: str) -> None:
             parent = robot.joints[k - 1].parent + 1
             local = homogeneous(quat_to_matrix(rel[k, 3:]), rel[k, :3])
             np.testing.assert_allclose(F[parent] @ local, F[k], atol=1e-12)
-        np.testing.assert_allclose(rel[[0, -1]], world[[0, -1]])
+        np.testing.assert_allclose(rel[0], world[0])
+        tool_local = homogeneous(quat_to_matrix(rel[-1, 3:]), rel[-1, :3])
+        np.testing.assert_allclose(F[robot.tip + 1] @ tool_local, F[-1], atol=1e-12)
+        # composed along the tip's path, the nested poses give the tool's world pose back
+        path = [0, *(k + 1 for k in robot.tip_path), len(robot.joints) + 1]
+        np.testing.assert_allclose(compose_poses(rel[path]), world[-1], atol=1e-12)
         assert np.allclose(inv(F[0]) @ F[0], np.eye(4))

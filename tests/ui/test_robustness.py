@@ -23,6 +23,7 @@ from app.ui.panels.jog import JogPanel
 from app.ui.panels.playback import PlaybackPanel
 from app.ui.panels.program import MAX_UPLOAD_BYTES, ProgramPanel
 from app.ui.panels.teach import TeachPanel
+from app.ui.scene import tool_node
 from app.ui.server import PendantServer
 from app.ui.session import Session
 from app.ui.wsclient import WireClient
@@ -35,11 +36,6 @@ def our_threads() -> list[str]:
     return sorted(t.name for t in threading.enumerate() if t.name.startswith("pendant-") and t.is_alive())
 
 
-def tool_node(session: Session) -> str:
-    assert session.snapshot.scene is not None
-    return f"/pendant/r0/f{len(session.snapshot.scene.robots[0].robot.joints) + 1}"
-
-
 def follows(client: WireClient, session: Session, deg: float) -> bool:
     """Move J1 to deg over the wire; True when this client's tool frame arrives at fk of it."""
     robot = session.snapshot.scene.robots[0].robot
@@ -47,8 +43,7 @@ def follows(client: WireClient, session: Session, deg: float) -> bool:
     q[0] = math.radians(deg)
     target = fk(robot, q)[:3, 3]
     client.set_gui(client.find_gui("J1"), deg)
-    node = tool_node(session)
-    return client.wait_for(lambda: np.allclose(client.positions.get(node, (9e9,) * 3), target, atol=1e-5), 10)
+    return client.wait_drawn(tool_node(robot), target)
 
 
 def pack(message: Any) -> bytes:

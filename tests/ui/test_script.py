@@ -20,6 +20,7 @@ from app.robotfile.scene import load_scene
 from app.script import HEADLESS_ENV, View, as_scene
 from app.ui.library import Library
 from app.ui.panels.playback import FRAME_S
+from app.ui.scene import tool_node
 from app.ui.server import PendantServer
 from app.ui.session import Session
 from app.ui.state import RobotState
@@ -113,8 +114,7 @@ def test_show_on_port_0_and_set_q_moves_scene_and_sliders(live: None) -> None:
         w_ref = matrix_to_quat(T)
         assert min(np.abs(wxyz - w_ref).max(), np.abs(wxyz + w_ref).max()) < 1e-9
         # the browser received the tool frame's new position and the sliders' new values (file units: deg, mm)
-        tool_node = f"/pendant/r0/f{len(robot.joints) + 1}"
-        assert client.wait_for(lambda: np.allclose(client.positions.get(tool_node, (0, 0, 0)), T[:3, 3], atol=1e-6))
+        assert client.wait_drawn(tool_node(robot), T[:3, 3], atol=1e-6)
         j4 = slider(client, "J4")
         assert client.wait_for(lambda: abs(client.gui[j4]["value"] - 100.0) < 1e-9)
         np.testing.assert_allclose(view.q, q)

@@ -12,6 +12,7 @@ import pytest
 from app.kinematics import fk, fk_frames
 from app.ui.panels.picker import PickerPanel
 from app.ui.panels.teach import TeachPanel
+from app.ui.scene import tool_node
 from app.ui.server import PendantServer
 
 from .conftest import ROBOTS, connect, wait_until
@@ -31,8 +32,7 @@ def test_slider_moves_drawn_tool_to_fk(server: PendantServer) -> None:
     q = session.snapshot.q[0]
     assert wait_until(lambda: np.allclose(tool_position(session), fk(robot, q)[:3, 3], atol=1e-6))
     # and the browser received the same position for the tool frame node
-    name = f"/pendant/r0/f{len(robot.joints) + 1}"
-    assert client.wait_for(lambda: np.allclose(client.positions.get(name, (0, 0, 0)), fk(robot, q)[:3, 3], atol=1e-5))
+    assert client.wait_drawn(tool_node(robot), fk(robot, q)[:3, 3])
     client.close()
 
 
@@ -43,8 +43,7 @@ def test_wire_slider_message_moves_robot(server: PendantServer) -> None:
     client.set_gui(uuid, 25.0)
     assert wait_until(lambda: abs(session.state.snapshot().q[0][0] - math.radians(25.0)) < 1e-12)
     expected = fk(robot, session.state.snapshot().q[0])[:3, 3]
-    name = f"/pendant/r0/f{len(robot.joints) + 1}"
-    assert client.wait_for(lambda: np.allclose(client.positions.get(name, (0, 0, 0)), expected, atol=1e-5))
+    assert client.wait_drawn(tool_node(robot), expected)
     client.close()
 
 

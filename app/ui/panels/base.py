@@ -21,12 +21,27 @@ class Panel:
         self.session = session
         self.tr = session.tr
         self.gui = session.client.gui
+        self._drawn: dict[object, object] = {}  # slot -> the input its widgets were last brought to (see fresh)
 
     def build(self, snap: Snapshot) -> None:
         """Create the widgets for this snapshot's scene."""
 
     def refresh(self, snap: Snapshot) -> None:
         """Bring the widgets to this snapshot (called on every change, coalesced)."""
+
+    def fresh(self, slot: object, value: object) -> bool:
+        """True (and `value` remembered) when `value` differs from what `slot`'s widgets were last brought to. A
+        refresh runs on every slider message of every tab and a slider moves one joint: skipping what did not change
+        keeps the server's time per message down (benchmarks/load_test.py)."""
+        if slot in self._drawn and self._drawn[slot] == value:
+            return False
+        self._drawn[slot] = value
+        return True
+
+    def forget(self) -> None:
+        """Forget what the widgets were brought to, so the next refresh sets them all: after the server refused a
+        value that a browser already shows."""
+        self._drawn.clear()
 
     def close(self) -> None:
         """The tab is going away: stop any work of this panel."""

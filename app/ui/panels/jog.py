@@ -252,6 +252,13 @@ class JogPanel(Panel):
             return
         robot, q = self.robots[self.index], snap.q[self.index]
         frame = self._frame()
+        ratio = manipulability_ratio(robot, q, known=snap.measures(self.index)[0])
+        warning = f"{ratio:.1%}" if ratio < WARN_RATIO else None
+        # what the panel shows depends on q only through the warning, unless the axes are the tool's or a gizmo follows
+        moving = frame == "tool" or self.gizmo is not None
+        shown = (self.index, frame, q.tobytes() if moving else None, warning, self.message, self.dragging)
+        if not self.fresh("shown", shown):
+            return
         # viser cannot disable a button group: axes the mask cannot move are hidden and named in the status instead
         fixed = []
         allowed = movable_axes(robot, q, frame)  # type: ignore[arg-type]
@@ -259,10 +266,9 @@ class JogPanel(Panel):
             show(b, visible=ok)
             if not ok:
                 fixed.append(label)
-        ratio = manipulability_ratio(robot, q, known=snap.measures(self.index)[0])
         lines = [self.tr("jog.fixed_axes", axes=", ".join(fixed))] if fixed else []
-        if ratio < WARN_RATIO:
-            lines.append("⚠ " + self.tr("jog.singular", ratio=f"{ratio:.1%}"))
+        if warning is not None:
+            lines.append("⚠ " + self.tr("jog.singular", ratio=warning))
         if self.message:
             lines.append(self.message)
         show(self.status, "\n\n".join(lines))

@@ -71,6 +71,8 @@ class ReadoutPanel(Panel):
     def refresh(self, snap: Snapshot) -> None:
         tr = self.tr
         for i, ((robot, widget), q) in enumerate(zip(self.items, snap.q)):
+            if not self.fresh(i, q.tobytes()):
+                continue
             T = fk(robot, q)
             tool = frame_poses(robot, q)[-1]  # position and quaternion in one compiled call
             L = robot.units.length
