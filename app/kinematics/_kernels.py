@@ -184,3 +184,47 @@ def jacobian_world(P, path, BT, q, T_out, J):  # pragma: no cover - compiled
     T_out[3, 1] = 0.0
     T_out[3, 2] = 0.0
     T_out[3, 3] = 1.0
+
+
+@njit(cache=True)
+def singular_values(A, out):  # pragma: no cover - compiled
+    """out (min(m, n),) <- the singular values of A (m, n), largest first.
+
+    One-sided Jacobi (Hestenes): plane rotations make the rows of A (its columns when m > n) mutually orthogonal;
+    their norms are then the singular values, each to high relative accuracy (Demmel & Veselić, SIAM J. Matrix Anal.
+    Appl. 13 (1992) 1204). A task Jacobian has at most 6 rows, so a handful of sweeps of at most 15 rotations each.
+    """
+    U = A.T.copy() if A.shape[0] > A.shape[1] else A.copy()
+    k, n = U.shape
+    for _ in range(64):
+        rotated = False
+        for i in range(k - 1):
+            for j in range(i + 1, k):
+                a = 0.0
+                b = 0.0
+                c = 0.0
+                for col in range(n):
+                    a += U[i, col] * U[i, col]
+                    b += U[j, col] * U[j, col]
+                    c += U[i, col] * U[j, col]
+                if abs(c) <= 1e-15 * math.sqrt(a * b):
+                    continue  # already orthogonal (or one of them is zero)
+                rotated = True
+                zeta = (b - a) / (2.0 * c)
+                t = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                cs = 1.0 / math.sqrt(1.0 + t * t)
+                sn = cs * t
+                for col in range(n):
+                    ui = U[i, col]
+                    uj = U[j, col]
+                    U[i, col] = cs * ui - sn * uj
+                    U[j, col] = sn * ui + cs * uj
+        if not rotated:
+            break
+    for i in range(k):
+        s = 0.0
+        for col in range(n):
+            s += U[i, col] * U[i, col]
+        out[i] = math.sqrt(s)
+    out[:k].sort()
+    out[:k] = out[:k][::-1].copy()

@@ -9,6 +9,8 @@ R = Rz(yaw) · Ry(pitch) · Rx(roll).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -97,6 +99,14 @@ def matrix_to_rpy(R: ArrayLike) -> Array:
     rpy_to_matrix(matrix_to_rpy(R)) == R still holds.
     """
     M = np.asarray(R, dtype=np.float64)[..., :3, :3]
+    if M.ndim == 2:
+        # one matrix (the live readout, on every slider message): the same formulas on floats, without the array
+        # machinery that costs ~15 µs here
+        (r00, r01, _), (r10, r11, _), (r20, r21, r22) = M.tolist()
+        c = math.hypot(r00, r10)
+        if c < _GIMBAL_EPS:
+            return np.array([0.0, math.atan2(-r20, c), math.atan2(-r01, r11)])
+        return np.array([math.atan2(r21, r22), math.atan2(-r20, c), math.atan2(r10, r00)])
     cp = np.hypot(M[..., 0, 0], M[..., 1, 0])
     pitch = np.arctan2(-M[..., 2, 0], cp)
     lock = cp < _GIMBAL_EPS

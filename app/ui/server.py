@@ -57,6 +57,7 @@ def warm_up() -> None:
     from app.kinematics import fk, fk_frames, jacobian
     from app.kinematics.dh import dh_rows, robot_from_dh
     from app.kinematics.ik import ik
+    from app.kinematics.jacobian import task_measures
     from app.kinematics.poses import frame_poses
     from app.kinematics.trajectory import cartesian_path
 
@@ -67,6 +68,7 @@ def warm_up() -> None:
     frame_poses(robot, q)
     frame_poses(robot, q, relative=True)
     jacobian(robot, q)
+    task_measures(robot, q)
     ik(robot, fk(robot, q), mask=[1, 1, 0, 0, 0, 0])
     ik(robot, np.stack([fk(robot, q)] * 2), mask=[1, 1, 0, 0, 0, 0])
     cartesian_path(robot, np.stack([fk(robot, q)] * 2), q, mask=[1, 1, 0, 0, 0, 0])  # the compiled path kernel

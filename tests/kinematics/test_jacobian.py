@@ -111,3 +111,32 @@ def test_task_measures_equal_the_separate_ones() -> None:
             w, c = task_measures(r, q)
             assert w == pytest.approx(manipulability(r, q), rel=1e-9, abs=1e-15)
             assert c == pytest.approx(condition_number(r, q), rel=1e-9)
+
+
+def test_singular_values_of_known_and_random_matrices() -> None:
+    from app.kinematics.jacobian import singular_values
+    from app.kinematics.transforms import rotx, rotz
+
+    # U diag(σ) Vᵀ with orthogonal U, V: the σ come back, largest first, to rounding
+    sigma = np.array([3.0, 0.5, 1e-7])
+    A = rotz(0.7) @ rotx(-1.2) @ np.diag(sigma) @ rotx(0.4).T
+    np.testing.assert_allclose(singular_values(A), np.sort(sigma)[::-1], rtol=1e-9, atol=1e-15)
+    # a rank-one 2 × 3 matrix u vᵀ has the single singular value |u| |v|
+    u, v = np.array([1.0, 2.0]), np.array([2.0, -1.0, 2.0])
+    np.testing.assert_allclose(singular_values(np.outer(u, v)), [np.sqrt(5) * 3, 0.0], atol=1e-12)
+    assert singular_values(np.zeros((3, 4))).tolist() == [0.0, 0.0, 0.0]
+    # against LAPACK (numpy's gesdd), every shape a task Jacobian takes, with repeated rows and wide scales
+    for m, n in [(6, 6), (4, 4), (3, 4), (6, 4), (4, 6), (2, 7), (1, 3), (6, 7)]:
+        for _ in range(20):
+            M = RNG.normal(size=(m, n)) * 10.0 ** RNG.uniform(-4, 4)
+            if m > 1 and RNG.random() < 0.3:
+                M[0] = 2 * M[1]
+            ref = np.linalg.svd(M, compute_uv=False)
+            np.testing.assert_allclose(singular_values(M), ref, rtol=0, atol=1e-13 * ref[0])
+
+
+def test_condition_is_infinite_at_a_singularity() -> None:
+    r = planar2()  # two links: stretched out (q2 = 0), the arm cannot move along itself
+    mask = [1, 1, 0, 0, 0, 0]
+    assert condition_number(r, np.array([0.4, 0.0]), mask=mask) == float("inf")
+    assert np.isfinite(condition_number(r, np.array([0.4, 1.0]), mask=mask))

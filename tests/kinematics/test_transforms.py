@@ -37,6 +37,17 @@ def test_rpy_round_trip() -> None:
     np.testing.assert_allclose(back, rpy, atol=1e-12)
 
 
+def test_rpy_of_one_matrix_equals_the_batch() -> None:
+    # one matrix takes a float path of its own: it must give the batch's numbers, gimbal lock included
+    rpy = np.column_stack([RNG.uniform(-np.pi, np.pi, 50), RNG.uniform(-1.5, 1.5, 50), RNG.uniform(-np.pi, np.pi, 50)])
+    rpy[:2, 1] = [np.pi / 2, -np.pi / 2]
+    Rs = tf.rpy_to_matrix(rpy)
+    batch = tf.matrix_to_rpy(Rs)
+    for R, expected in zip(Rs, batch):
+        np.testing.assert_allclose(tf.matrix_to_rpy(R), expected, atol=1e-15)
+        np.testing.assert_allclose(tf.matrix_to_rpy(tf.homogeneous(R, [1, 2, 3])), expected, atol=1e-15)
+
+
 @pytest.mark.parametrize("pitch", [np.pi / 2, -np.pi / 2])
 def test_rpy_gimbal_lock_reconstructs_matrix(pitch: float) -> None:
     R = tf.rpy_to_matrix([0.4, pitch, -1.1])

@@ -58,8 +58,12 @@ def test_presenter_drives_watchers_only_watch() -> None:
         watcher, ws = connect(s)
         assert ws.read_only
         before = ws.state.snapshot().q[0].copy()
-        watcher.set_gui(watcher.find_gui("J1"), 77.0)  # a hostile watcher sends a slider value anyway
-        time.sleep(0.3)
+        j1 = watcher.find_gui("J1")
+        with watcher._cond:
+            watcher.gui[j1]["value"] = 77.0  # what the browser shows after its own move
+        watcher.set_gui(j1, 77.0)  # a hostile watcher sends a slider value anyway
+        # refused, and the slider is put back to the state's value in that browser
+        assert watcher.wait_for(lambda: watcher.gui[j1]["value"] == pytest.approx(math.degrees(before[0])))
         np.testing.assert_array_equal(ws.state.snapshot().q[0], before)
         presenter, ps = connect(s)
         watching_j1 = presenter.find_gui("J1")  # it watches until it signs in

@@ -4,14 +4,16 @@ from __future__ import annotations
 
 import math
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from app.kinematics import fk, fk_frames
+from app.robotfile import load_robot
 from app.ui.panels.picker import PickerPanel
-from app.ui.panels.teach import TeachPanel
+from app.ui.panels.teach import TeachPanel, near_limits
 from app.ui.scene import tool_node
 from app.ui.server import PendantServer
 
@@ -204,3 +206,29 @@ def test_frames_follow_fk_frames_for_scene(tmp_path: Path) -> None:
         client.close()
     finally:
         s.stop()
+
+
+def test_a_joint_near_its_limit_is_flagged(server: PendantServer) -> None:
+    client, session = connect(server)
+    group = session.panel(TeachPanel).groups[0]
+    robot = group.robot
+    lo, hi = robot.qlim[0]
+    j1 = client.find_gui("J1")
+    name = robot.joint_names[0]
+    # NEAR_LIMIT is 5 % of the range: 4 % from the upper limit is flagged, 6 % from it is not
+    client.set_gui(j1, float(robot.to_file_units(np.array([hi - 0.04 * (hi - lo), 0, 0, 0]))[0]))
+    assert wait_until(lambda: group.limits.visible and name in group.limits.content)
+    client.set_gui(j1, float(robot.to_file_units(np.array([hi - 0.06 * (hi - lo), 0, 0, 0]))[0]))
+    assert wait_until(lambda: not (group.limits.visible and name in group.limits.content))
+    client.set_gui(j1, float(robot.to_file_units(np.array([lo + 0.01 * (hi - lo), 0, 0, 0]))[0]))
+    assert wait_until(lambda: group.limits.visible and name in group.limits.content)
+    client.close()
+
+
+def test_near_limits_skips_continuous_joints() -> None:
+    robot = load_robot(ROBOTS / "scara.yaml")
+    j1 = replace(robot.joints[0], qlim=np.array([-np.inf, np.inf]))
+    free = replace(robot, joints=(j1, *robot.joints[1:]))
+    q = np.array([1e6, 0.0, 0.0, 0.0])
+    assert robot.joint_names[0] not in near_limits(free, q)
+    assert near_limits(robot, robot.qlim[:, 1].copy()) == list(robot.joint_names)

@@ -15,13 +15,16 @@ from ..state import Snapshot
 from .base import Panel, show
 
 
+def fixed(v: float, digits: int, width: int = 0) -> str:
+    """One number with a fixed number of decimals, right-aligned in `width`; a value that rounds to zero is shown as 0,
+    never -0."""
+    s = f"{v:.{digits}f}"
+    return (s.lstrip("-") if float(s) == 0 else s).rjust(width)
+
+
 def fmt(values: np.ndarray, digits: int = 3) -> str:
-    """Numbers with a fixed number of decimals; a value that rounds to zero is shown as 0, never -0."""
-    out = []
-    for v in np.atleast_1d(np.asarray(values, dtype=np.float64)).tolist():
-        s = f"{v:.{digits}f}"
-        out.append(s.lstrip("-") if float(s) == 0 else s)
-    return ", ".join(out)
+    """Numbers with a fixed number of decimals, comma-separated (see fixed)."""
+    return ", ".join(fixed(v, digits) for v in np.atleast_1d(np.asarray(values, dtype=np.float64)).tolist())
 
 
 def pose_snippet(robot: Robot, q: np.ndarray) -> str:
@@ -91,7 +94,7 @@ class ReadoutPanel(Panel):
                 (tr("readout.condition"), "∞" if not np.isfinite(c) else f"{c:.3g}"),
                 (tr("readout.task_rows"), mask + (f" ({tr('readout.derived')})" if robot.task_mask_derived else "")),
             ]
-            matrix = "\n".join("  ".join(f"{v:9.4f}" for v in row) for row in T.tolist())
+            matrix = "\n".join("  ".join(fixed(v, 4, 9) for v in row) for row in T.tolist())
             show(
                 widget,
                 f"<div {_BOX}><b>{html.escape(robot.name)}</b> — {html.escape(tr('readout.tool'))}"

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Coroutine
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -30,14 +31,20 @@ def slider_range(robot: Robot) -> np.ndarray:
 
 
 def near_limits(robot: Robot, q: np.ndarray) -> list[str]:
-    """Names of the joints within NEAR_LIMIT of their range from a (finite) limit."""
+    """Names of the joints within NEAR_LIMIT of their range from a (finite) limit; q (n,) [rad | m]."""
+    below, above = _limit_bands(robot)
+    return [robot.joint_names[i] for i in np.flatnonzero((q <= below) | (q >= above))]
+
+
+@lru_cache(maxsize=64)
+def _limit_bands(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
+    """(n,) each: a coordinate at or below the first, or at or above the second, is near a limit (±inf where the
+    joint is continuous). Computed once per robot: the teach panel asks on every slider message."""
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     span = hi - lo
     finite = np.isfinite(span)
-    near = finite & (
-        (q - lo <= NEAR_LIMIT * np.where(finite, span, 0)) | (hi - q <= NEAR_LIMIT * np.where(finite, span, 0))
-    )
-    return [robot.joint_names[i] for i in np.flatnonzero(near)]
+    margin = NEAR_LIMIT * np.where(finite, span, 0.0)
+    return np.where(finite, lo + margin, -np.inf), np.where(finite, hi - margin, np.inf)
 
 
 @dataclass
@@ -128,7 +135,7 @@ class TeachPanel(Panel):
         s = g.sliders[j]
         v = finite_in(s.value, s.min, s.max)
         q = self.session.state.snapshot().q[i].copy()
-        if v is None:  # NaN, inf or not a number: refuse, put the slider back
+        if v is None or self.session.read_only:  # NaN, inf, not a number, or a watcher's: refused, slider put back
             s.value = float(g.robot.to_file_units(q)[j])
             return
         if v != s.value:
