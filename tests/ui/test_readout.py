@@ -11,7 +11,7 @@ import pytest
 
 from app.kinematics import condition_number, fk, manipulability
 from app.kinematics.transforms import matrix_to_quat, matrix_to_rpy
-from app.ui.panels.readout import ReadoutPanel
+from app.ui.panels.readout import fixed
 from app.ui.server import PendantServer
 from app.ui.wsclient import WireClient
 
@@ -104,16 +104,29 @@ def test_every_readout_number_agrees_with_the_kinematics(scara_server: PendantSe
 
 def test_a_move_that_changes_nothing_sends_no_readout(scara_server: PendantServer) -> None:
     client, session = connect(scara_server)
-    panel = session.panel(ReadoutPanel)
-    widget = panel.items[0][1]
+
+    def q_shown() -> list[float]:
+        p = _Readout()
+        p.feed(readout_html(client))
+        return numbers(p.rows.get("q", "")).tolist()
+
     client.set_gui(client.find_gui("J1"), 20.0)
-    assert wait_until(lambda: "20.00" in widget.content)
+    assert client.wait_for(lambda: q_shown() == [20.0, 0.0, 0.0, 0.0])
     before = client.types.get("GuiUpdateMessage", 0)
-    session.render()  # nothing changed: the readout is not rebuilt or sent again
-    client.set_gui(client.find_gui("J2"), 0.0)  # J2 already at 0: no state change
+    session.render()  # nothing changed: nothing is rebuilt or sent
+    client.set_gui(client.find_gui("J2"), 0.0)  # J2 is at 0 already: no change either
     client.set_gui(client.find_gui("J3"), 10.0)
-    assert wait_until(lambda: "10.00" in widget.content)
-    assert client.wait_for(lambda: client.types.get("GuiUpdateMessage", 0) > before)
-    updates = client.types["GuiUpdateMessage"] - before
-    assert updates <= 2, updates  # the J3 move: its readout (and at most the slider's echo), nothing for the rest
+    assert client.wait_for(lambda: q_shown() == [20.0, 0.0, 10.0, 0.0])
+    assert not client.wait_for(lambda: client.types.get("GuiUpdateMessage", 0) > before + 1, timeout=0.5)
+    assert client.types["GuiUpdateMessage"] == before + 1  # the J3 move's readout, and nothing else
     client.close()
+
+
+def test_fixed_is_the_format_without_a_negative_zero() -> None:
+    rng = np.random.default_rng(11)
+    values = np.concatenate([rng.normal(size=500) * 10.0 ** rng.integers(-6, 4, 500), [-0.0, -4e-5, -5e-5, 0.5e-4]])
+    for v in values.tolist():
+        expected = f"{v:9.4f}"
+        if float(expected) == 0:
+            expected = expected.replace("-", " ")
+        assert fixed(v, 4, 9) == expected, v

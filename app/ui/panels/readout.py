@@ -18,8 +18,7 @@ from .base import Panel, show
 def fixed(v: float, digits: int, width: int = 0) -> str:
     """One number with a fixed number of decimals, right-aligned in `width`; a value that rounds to zero is shown as 0,
     never -0."""
-    s = f"{v:.{digits}f}"
-    return (s.lstrip("-") if float(s) == 0 else s).rjust(width)
+    return f"{round(v, digits) + 0.0:{width}.{digits}f}"  # rounded first, so -0.00001 is -0.0, and -0.0 + 0.0 is 0.0
 
 
 def fmt(values: np.ndarray, digits: int = 3) -> str:
