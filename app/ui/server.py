@@ -194,7 +194,7 @@ class PendantServer:
     def select(self, session: Session, entry: Entry) -> None:
         """Show another file in this tab (in shared mode: in every tab)."""
         if session.read_only:
-            session.render()
+            session.resync()
             return
         session.state.load(entry, origin=session)
 

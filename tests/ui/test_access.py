@@ -65,6 +65,14 @@ def test_presenter_drives_watchers_only_watch() -> None:
         # refused, and the slider is put back to the state's value in that browser
         assert watcher.wait_for(lambda: watcher.gui[j1]["value"] == pytest.approx(math.degrees(before[0])))
         np.testing.assert_array_equal(ws.state.snapshot().q[0], before)
+        picker = watcher.find_gui("Robot file")
+        shown = watcher.gui[picker]["value"]
+        other = next(o for o in watcher.gui[picker]["options"] if o != shown)
+        with watcher._cond:
+            watcher.gui[picker]["value"] = other
+        watcher.set_gui(picker, other)  # nor may it show the class another robot
+        assert watcher.wait_for(lambda: watcher.gui[picker]["value"] == shown)
+        assert ws.state.snapshot().key == ws.snapshot.key and ws.snapshot.scene.robots[0].robot.name == "SCARA"
         presenter, ps = connect(s)
         watching_j1 = presenter.find_gui("J1")  # it watches until it signs in
         sign_in(presenter, "teach")

@@ -52,7 +52,7 @@ class PickerPanel(Panel):
         if event.client is None:  # our own refresh
             return
         key = option_key(self.dropdown.value, self.options)
-        if key is None:  # not an option we offered: put the dropdown back
+        if key is None or self.session.read_only:  # not an option we offered, or a watcher's: put the dropdown back
             shown = next((lab for lab, k in self.options.items() if k == self.session.snapshot.key), None)
             if shown is not None:
                 self.dropdown.value = shown
