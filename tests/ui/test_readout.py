@@ -99,6 +99,8 @@ def test_every_readout_number_agrees_with_the_kinematics(scara_server: PendantSe
     np.testing.assert_allclose(numbers(p.pre).reshape(4, 4), T, atol=5e-5)
     assert "-0.0000" not in p.pre and "-0.00," not in readout_html(client)  # a zero never shows a sign
     np.testing.assert_allclose(numbers(p.snippet.split("#")[0]), file_q, atol=5e-5)
+    # every tab gets this widget again on every move: one style block, not a style on every cell (it was 2.5 kB)
+    assert len(readout_html(client)) < 1600
     client.close()
 
 

@@ -44,19 +44,23 @@ def copy_html(label: str, text: str) -> str:
     )
 
 
-# Inline styles: viser sends the readout as one HTML widget (a markdown table plus a second widget for the copy field
-# cost twice the messages and a markdown parse on every slider move).
-_TABLE = 'style="border-collapse:collapse;width:100%;margin:4px 0"'
-_KEY = 'style="padding:1px 8px 1px 0;opacity:0.7;white-space:nowrap;vertical-align:top"'
-_VALUE = 'style="font-family:monospace;font-size:11px;padding:1px 0;white-space:nowrap"'
-_PRE = 'style="font-size:11px;margin:4px 0;overflow-x:auto"'
-_BOX = 'style="font-size:12px;line-height:1.35"'
+# One HTML widget (a markdown table plus a second widget for the copy field cost twice the messages and a markdown parse
+# on every slider move), styled by one <style> block: the widget is re-sent on every move, and inline styles on every
+# cell made it twice as long (2.5 kB).
+_CSS = (
+    "<style>.pendant-readout{font-size:12px;line-height:1.35}"
+    ".pendant-readout table{border-collapse:collapse;width:100%;margin:4px 0}"
+    ".pendant-readout td{padding:1px 0;white-space:nowrap}"
+    ".pendant-readout td:first-child{padding-right:8px;opacity:0.7;vertical-align:top}"
+    ".pendant-readout td+td{font-family:monospace;font-size:11px}"
+    ".pendant-readout pre{font-size:11px;margin:4px 0;overflow-x:auto}</style>"
+)
 
 
 def rows_html(rows: list[tuple[str, str]]) -> str:
     """A two-column key/value table (keys and values are escaped)."""
-    body = "".join(f"<tr><td {_KEY}>{html.escape(k)}</td><td {_VALUE}>{html.escape(v)}</td></tr>" for k, v in rows)
-    return f"<table {_TABLE}>{body}</table>"
+    body = "".join(f"<tr><td>{html.escape(k)}</td><td>{html.escape(v)}</td></tr>" for k, v in rows)
+    return f"<table>{body}</table>"
 
 
 class ReadoutPanel(Panel):
@@ -96,9 +100,10 @@ class ReadoutPanel(Panel):
             matrix = "\n".join("  ".join(fixed(v, 4, 9) for v in row) for row in T.tolist())
             show(
                 widget,
-                f"<div {_BOX}><b>{html.escape(robot.name)}</b> — {html.escape(tr('readout.tool'))}"
+                f'{_CSS}<div class="pendant-readout"><b>{html.escape(robot.name)}</b>'
+                + f" — {html.escape(tr('readout.tool'))}"
                 + rows_html(rows)
-                + f"<pre {_PRE}>{matrix}</pre>"
+                + f"<pre>{matrix}</pre>"
                 + copy_html(tr("readout.copy"), pose_snippet(robot, q))
                 + "</div>",
             )
