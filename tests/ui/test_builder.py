@@ -17,6 +17,7 @@ import pytest
 from app.cli import main as cli_main
 from app.kinematics import Robot, fk
 from app.robotfile import load_robot, robot_from_yaml
+from app.robotfile.draft import joint_value
 from app.ui.panels.builder import BUILDER_KEY, BuilderPanel
 from app.ui.panels.picker import PickerPanel
 from app.ui.panels.teach import TeachPanel
@@ -59,6 +60,12 @@ def settle(session: Session) -> None:
     assert wait_until(lambda: session.snapshot.scene_version == session.state.snapshot().scene_version)
     with session._lock:
         pass
+
+
+def synced(b: BuilderPanel, i: int) -> bool:
+    """Joint i is selected and its widgets are set: the panel sets the numbers, then the name (a value a browser sends
+    before that would be overwritten by the sync)."""
+    return b.doc.selected == i and b.joint_name.value == joint_value(b.doc.draft, i, "name")
 
 
 def wire_set(client: WireClient, session: Session, handle: Any, value: Any, until: Callable[[], bool]) -> None:
@@ -122,7 +129,8 @@ def test_wire_add_joint_and_select(server: PendantServer) -> None:
     # the picker says the robot on screen is no file (rather than naming one)
     assert session.panel(PickerPanel).dropdown.value == "(robot being built, not saved)"
     assert client.wait_for(lambda: uid(b.joint) in client.gui)
-    wire_set(client, session, b.joint, "J4", lambda: builder(session).numbers["d"].value == pytest.approx(-92.0))
+    wire_set(client, session, b.joint, "J4", lambda: synced(builder(session), 3))
+    assert builder(session).numbers["d"].value == pytest.approx(-92.0)
     assert builder(session).doc.selected == 3  # the seed's J3, now the fourth joint
     client.set_gui(uid(b.joint), "J99")  # not an option: put back
     client.set_gui(uid(b.numbers["a"]), 1.5)  # (a later message, so the one before has been handled)
@@ -163,22 +171,22 @@ def test_invalid_edits_are_refused_and_leave_the_robot(server: PendantServer) ->
     client, session = connect(server)
     b = builder(session)
     assert client.wait_for(lambda: uid(b.joint) in client.gui)
-    wire_set(client, session, b.joint, "J4", lambda: b.doc.selected == 3)  # the prismatic joint, qlim [0, 180] mm
+    wire_set(client, session, b.joint, "J4", lambda: synced(b, 3))  # the prismatic joint, qlim [0, 180] mm
     snap = session.state.snapshot()
     wire_set(
         client,
         session,
         b.numbers["qlim_low"],
         200.0,
-        lambda: "the lower limit 200 is above the upper limit 180" in b.notice.content,
+        # the panel sets the text, then shows it: wait for both (checking `visible` right after the text raced)
+        lambda: "the lower limit 200 is above the upper limit 180" in b.notice.content and b.notice.visible,
     )
-    assert b.notice.visible
     after = session.state.snapshot()
     assert after.scene is snap.scene and after.scene_version == snap.scene_version  # nothing new shown
     assert wait_until(lambda: b.numbers["qlim_low"].value == 0.0)  # the box shows the draft again
     assert b.doc.draft["joints"][3]["qlim"] == [0.0, 180.0]
 
-    wire_set(client, session, b.joint, "J1", lambda: b.doc.selected == 0)
+    wire_set(client, session, b.joint, "J1", lambda: synced(b, 0))
     # θ of a revolute joint: the file loader's message
     wire_set(
         client,
