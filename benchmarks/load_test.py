@@ -49,7 +49,7 @@ from app.kinematics import Robot, fk  # noqa: E402
 from app.kinematics.poses import compose_poses  # noqa: E402
 from app.robotfile import load_scene  # noqa: E402
 from app.ui.scene import tool_node  # noqa: E402
-from app.ui.wsclient import camera_message, decode_frame, subprotocol  # noqa: E402
+from app.ui.wsclient import camera_message, decode_frame, node_pose, subprotocol  # noqa: E402
 
 ATOL_M = 1e-5
 ERROR_WORDS = re.compile(r"Traceback|Error|Exception", re.IGNORECASE)
@@ -196,13 +196,12 @@ async def _drive(
                         for m in frame.messages:
                             kind, name = m.get("type", ""), m.get("name")
                             if name in poses:
-                                props = m.get("props", m)  # a node's creation carries its pose in props
-                                if "position" in props:
-                                    poses[name][:3] = props["position"]
-                                    moved = True
-                                if "wxyz" in props:
-                                    poses[name][3:] = props["wxyz"]
-                                    moved = True
+                                position, wxyz = node_pose(m)
+                                if position is not None:
+                                    poses[name][:3] = position
+                                if wxyz is not None:
+                                    poses[name][3:] = wxyz
+                                moved = moved or position is not None or wxyz is not None
                             elif kind == "GuiSliderMessage" and str(m["props"].get("label", "")).startswith("J1"):
                                 slider = m["uuid"]
                         if moved:

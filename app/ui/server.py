@@ -193,8 +193,7 @@ class PendantServer:
 
     def select(self, session: Session, entry: Entry) -> None:
         """Show another file in this tab (in shared mode: in every tab)."""
-        if session.read_only:
-            session.resync()
+        if session.read_only:  # refused; the picker puts its dropdown back
             return
         session.state.load(entry, origin=session)
 

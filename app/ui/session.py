@@ -137,21 +137,18 @@ class Session:
     # --- driving the state --------------------------------------------------------------------------------------
     def set_q(self, robot: int, q: np.ndarray) -> None:
         """Set robot `robot`'s q (n,) [rad | m] on behalf of this tab (ignored for read-only watchers)."""
-        if self.read_only:
-            self.resync()  # put the sliders back
+        if self.read_only:  # refused; a widget the browser changed is put back by its panel
             return
         self.state.set_q(robot, q, origin=self)
 
     def set_joint(self, robot: int, joint: int, value: float, relative: bool = False) -> None:
         """Set (or step) one coordinate [rad | m] on behalf of this tab."""
         if self.read_only:
-            self.resync()
             return
         self.state.set_joint(robot, joint, value, relative=relative, origin=self)
 
     def set_all(self, qs: list[np.ndarray]) -> None:
         if self.read_only:
-            self.resync()
             return
         self.state.set_all(qs, origin=self)
 
@@ -188,13 +185,6 @@ class Session:
             with self._pending:
                 self._rendering = False
             raise
-
-    def resync(self) -> None:
-        """Set every widget to the state again, changed or not: a refused browser value is put back."""
-        with self._lock:
-            for p in self.panels:
-                p.forget()
-        self.render()
 
     def _draw(self, snap: Snapshot) -> None:
         if self.view is not None and snap.scene is not None:

@@ -30,7 +30,6 @@ class WireClient:
         # the latest pose of every scene node in its parent's frame, as sent (world_position composes them)
         self.positions: dict[str, tuple[float, ...]] = {}
         self.orientations: dict[str, tuple[float, ...]] = {}
-        self.position_times: dict[str, float] = {}
         self.gui: dict[str, dict[str, Any]] = {}  # uuid -> latest props (label, value, ...)
         self.types: dict[str, int] = {}
         # point cloud nodes: name -> points (N, 3) as sent (float16 or float32), kept while the node exists
@@ -169,25 +168,22 @@ class WireClient:
 
     def _handle(self, raw: bytes, dctx: zstandard.ZstdDecompressor) -> None:
         messages, buffers, _ = decode_frame(raw, dctx)
-        now = time.perf_counter()
         with self._cond:
             for m in messages:
                 kind = m.get("type", "")
                 self.types[kind] = self.types.get(kind, 0) + 1
-                if "name" in m and "props" in m and kind.endswith("Message") and not kind.startswith("Gui"):
+                created = "name" in m and "props" in m and kind.endswith("Message") and not kind.startswith("Gui")
+                if created:
                     self.nodes[m["name"]] = m
-                    if "position" in m["props"]:
-                        self.positions[m["name"]] = tuple(m["props"]["position"])
-                    if "wxyz" in m["props"]:
-                        self.orientations[m["name"]] = tuple(m["props"]["wxyz"])
                 elif kind == "RemoveSceneNodeMessage":
                     self.nodes.pop(m.get("name", ""), None)
-                if kind == "SetPositionMessage":
-                    self.positions[m["name"]] = tuple(m["position"])
-                    self.position_times[m["name"]] = now
-                elif kind == "SetOrientationMessage":
-                    self.orientations[m["name"]] = tuple(m["wxyz"])
-                elif kind == "ResetGuiMessage":
+                if created or kind in POSE_MESSAGES:
+                    position, wxyz = node_pose(m)
+                    if position is not None:
+                        self.positions[m["name"]] = position
+                    if wxyz is not None:
+                        self.orientations[m["name"]] = wxyz
+                if kind == "ResetGuiMessage":
                     self.gui.clear()
                 elif kind.startswith("Gui") and "uuid" in m and "props" in m:
                     self.gui[m["uuid"]] = {**m["props"], "value": m.get("value"), "type": kind}
@@ -214,6 +210,17 @@ class WireClient:
                         self.downloads[t["filename"]] = b"".join(t["parts"][i] for i in range(t["count"]))
                         del self._transfers[m["transfer_uuid"]]
             self._cond.notify_all()
+
+
+POSE_MESSAGES = ("SetPositionMessage", "SetOrientationMessage")
+
+
+def node_pose(message: dict[str, Any]) -> tuple[tuple[float, ...] | None, tuple[float, ...] | None]:
+    """(position, wxyz) a scene message gives its node in the parent's frame, each None when it gives none: a node's
+    creation carries them in its props, the POSE_MESSAGES at their top level."""
+    fields = message.get("props", message)
+    position, wxyz = fields.get("position"), fields.get("wxyz")
+    return (None if position is None else tuple(position)), (None if wxyz is None else tuple(wxyz))
 
 
 class Frame(NamedTuple):

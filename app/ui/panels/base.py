@@ -38,11 +38,6 @@ class Panel:
         self._drawn[slot] = value
         return True
 
-    def forget(self) -> None:
-        """Forget what the widgets were brought to, so the next refresh sets them all: after the server refused a
-        value that a browser already shows."""
-        self._drawn.clear()
-
     def close(self) -> None:
         """The tab is going away: stop any work of this panel."""
 

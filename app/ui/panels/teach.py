@@ -187,11 +187,12 @@ class TeachPanel(Panel):
     # --- refresh --------------------------------------------------------------------------------------------------
     def refresh(self, snap: Snapshot) -> None:
         for i, (g, q) in enumerate(zip(self.groups, snap.q)):
-            qf = g.robot.to_file_units(q).tolist()
-            if not self.fresh(i, qf):
-                continue
-            for j, (s, v) in enumerate(zip(g.sliders, qf)):
+            moved = False
+            for j, (s, v) in enumerate(zip(g.sliders, g.robot.to_file_units(q).tolist())):
                 if self.fresh((i, j), v):
                     mirror(s, min(max(v, s.min), s.max), snap)
+                    moved = True
+            if not moved:
+                continue
             near = near_limits(g.robot, q)
             show(g.limits, "⚠ " + self.tr("teach.near_limit", joints=", ".join(near)) if near else None, bool(near))
