@@ -263,11 +263,14 @@ def test_record_rename_reorder_delete(server: PendantServer) -> None:
     # rename p2 -> goal through the GUI: the move follows
     program.wp_select.value = "p2"
     program.wp_name.value = "goal"
-    uuid_group = next(
-        u
-        for u, props in client.gui.items()
-        if props.get("options") and "↑" in props["options"] and program.tr("program.rename") in props["options"]
-    )
+
+    def waypoint_buttons() -> str | None:
+        wanted = {"↑", program.tr("program.rename")}
+        with client._cond:
+            return next((u for u, props in client.gui.items() if wanted <= set(props.get("options") or ())), None)
+
+    assert client.wait_for(lambda: waypoint_buttons() is not None)  # the synced widgets reach the browser first
+    uuid_group = waypoint_buttons()
     client.click(uuid_group, program.tr("program.rename"))
     assert wait_until(lambda: [w.name for w in doc.waypoints] == ["p1", "goal"])
     assert doc.moves[0].to == "goal"
