@@ -271,6 +271,7 @@ def test_record_rename_reorder_delete(server: PendantServer) -> None:
 
     assert client.wait_for(lambda: waypoint_buttons() is not None)  # the synced widgets reach the browser first
     uuid_group = waypoint_buttons()
+    assert uuid_group is not None
     client.click(uuid_group, program.tr("program.rename"))
     assert wait_until(lambda: [w.name for w in doc.waypoints] == ["p1", "goal"])
     assert doc.moves[0].to == "goal"
