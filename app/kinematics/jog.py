@@ -19,6 +19,7 @@ from .chain import Array, Robot
 from .fk import fk
 from .ik import IKResult, ik
 from .jacobian import manipulability
+from .mask import sampling_range
 
 Frame = Literal["world", "base", "tool"]
 FRAMES: tuple[Frame, ...] = ("world", "base", "tool")
@@ -120,7 +121,7 @@ def jog_target(robot: Robot, q: ArrayLike, frame: Frame, axis: str, amount: floa
 @lru_cache(maxsize=64)
 def _reference(robot: Robot) -> float:
     rng = np.random.default_rng(0)
-    lim = np.where(np.isfinite(robot.qlim), robot.qlim, np.array([-np.pi, np.pi]))
+    lim = sampling_range(robot.qlim)
     values = [manipulability(robot, rng.uniform(lim[:, 0], lim[:, 1])) for _ in range(128)]
     return float(np.median(values)) or 1.0
 

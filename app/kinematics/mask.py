@@ -28,6 +28,12 @@ class Chained(Protocol):
     def compiled(self) -> CompiledChain: ...
 
 
+def sampling_range(qlim: Array) -> Array:
+    """(n, 2) [rad | m] the range random configurations are drawn from: qlim (n, 2), with ±π where a limit is infinite
+    (a continuous revolute joint; a prismatic joint always has finite limits, robotfile checks it)."""
+    return np.where(np.isfinite(qlim), qlim, np.array([-np.pi, np.pi]))
+
+
 def derive_mask(robot: Chained, samples: int = 16, seed: int = 0) -> Array:
     """The task rows (six 0/1 weights, world x y z rx ry rz) a robot can control, from the rows its geometric Jacobian
     spans at `samples` random q inside the limits (±π where a limit is infinite).
@@ -36,9 +42,8 @@ def derive_mask(robot: Chained, samples: int = 16, seed: int = 0) -> Array:
     x y z rx ry rz, so a 4-axis SCARA gets x y z rz and a 3-joint leg x y z.
     """
     rng = np.random.default_rng(seed)
-    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
-    lo = np.where(np.isfinite(lo), lo, -np.pi)
-    hi = np.where(np.isfinite(hi), hi, np.pi)
+    lim = sampling_range(robot.qlim)
+    lo, hi = lim[:, 0], lim[:, 1]
     P, path, BT = robot.compiled.packed
     T = np.empty((4, 4))
     Js = []

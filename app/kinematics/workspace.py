@@ -26,6 +26,7 @@ from .dynamics import gravload
 from .fk import _motion as _fk_motion
 from .fk import _mul_const, _start, _values, fk_positions
 from .jacobian import task_rows
+from .mask import sampling_range
 
 F32 = NDArray[np.float32]
 Method = Literal["uniform", "grid"]
@@ -98,14 +99,11 @@ def sample_bounds(robot: Robot) -> NDArray[np.float64]:
     limits (continuous). A prismatic joint must have finite limits."""
     lim = np.array(robot.qlim, dtype=np.float64)
     for k in range(robot.n):
-        if np.all(np.isfinite(lim[k])):
-            continue
-        if robot.is_revolute[k]:
-            lim[k] = (-math.pi, math.pi)
-        else:
+        if not robot.is_revolute[k] and not np.all(np.isfinite(lim[k])):
             raise ValueError(
                 f"{robot.name}: prismatic joint {robot.joint_names[k]!r} needs finite limits to sample its workspace"
             )
+    lim = sampling_range(lim)
     if np.any(lim[:, 1] < lim[:, 0]):
         k = int(np.flatnonzero(lim[:, 1] < lim[:, 0])[0])
         raise ValueError(f"{robot.name}: joint {robot.joint_names[k]!r} has qlim {lim[k].tolist()} with max < min")

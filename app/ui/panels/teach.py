@@ -20,6 +20,7 @@ from viser._messages import GuiSliderMark
 
 from app.collision import world as collision_world
 from app.kinematics import Robot
+from app.kinematics.mask import sampling_range
 
 from ..state import Snapshot
 from .base import Panel, finite_in, mirror, option_key, show
@@ -268,11 +269,9 @@ class TeachPanel(Panel):
         the first of up to RANDOM_TRIES draws in which nothing touches (None if every draw does)."""
         snap = self.session.state.snapshot()
         world = collision_world(snap.scene) if self.session.refuse_collisions and snap.scene is not None else None
+        ranges = [sampling_range(g.robot.qlim) for g in self.groups]
         for _ in range(RANDOM_TRIES):
-            qs = []
-            for g in self.groups:
-                lim = np.where(np.isfinite(g.robot.qlim), g.robot.qlim, np.array([-np.pi, np.pi]))
-                qs.append(self.rng.uniform(lim[:, 0], lim[:, 1]))
+            qs = [self.rng.uniform(lim[:, 0], lim[:, 1]) for lim in ranges]
             if world is None or not world.in_collision(qs):
                 return qs
         return None
