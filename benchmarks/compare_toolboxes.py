@@ -11,7 +11,8 @@ same chain is built in each peer from Pendant's own model:
   from Python.
 
 Measured (time.perf_counter, after a warm-up call, medians of --repeat runs; numpy RNGs seeded from --seed):
-- FK 1 config [µs]: one (n,) configuration, one call.
+- FK 1 config [µs]: one (n,) configuration, one call, the tool pose read out as a numpy 4x4 (Pendant and rtb return
+  one; pinocchio's data.oMf[tool].homogeneous); a second row times pinocchio's two calls alone.
 - FK batch [configs/s]: Pendant fk on (N, n) (float64 (N, 4, 4)); rtb fkine / ets().eval on the (N, n) array;
   pinocchio in a Python loop (it has no batch call). Also Pendant's float32 positions path (fk_positions).
 - IK: targets T = fk(q_true) with q_true uniform inside the limits; "cold" = each solver's default start (Pendant: home,
@@ -338,11 +339,19 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
     if dh is not None:
         single["dhrobot"] = 1e6 * timed(lambda: dh.fkine(q1), R)
         single["ets"] = 1e6 * timed(lambda: ets.eval(q1), R)
+    calls_only: dict[str, Any] = {}
     if pm is not None:
-        # the two calls alone, pre-bound (reading the pose out as a numpy 4x4 adds ~1 µs more)
-        fkin, upd, model, data = pin.forwardKinematics, pin.updateFramePlacements, pm.model, pm.data
-        single["pin"] = 1e6 * timed(lambda: (fkin(model, data, q1), upd(model, data)), R)
-    t.add("FK, 1 config", "µs", "time", **single)
+        # pre-bound; what Pendant and rtb return is a numpy 4x4, so the first row reads pinocchio's placement out as
+        # one too (the "forwardKinematics plus reading the placement"); the second row is the two calls alone
+        fkin, upd, model, data, frame = pin.forwardKinematics, pin.updateFramePlacements, pm.model, pm.data, pm.frame
+        single["pin"] = 1e6 * timed(lambda: (fkin(model, data, q1), upd(model, data), data.oMf[frame].homogeneous), R)
+        calls_only = {
+            "pendant": 1e6 * timed(lambda: fk(robot, q1), R),
+            "pin": 1e6 * timed(lambda: (fkin(model, data, q1), upd(model, data)), R),
+        }
+    t.add("FK, 1 config, 4×4 read", "µs", "time", **single)
+    if calls_only:
+        t.add("FK, 1 config, pin calls only", "µs", "time", **calls_only)
 
     N = args.n_fk
     Q = sample_q(robot, N, rng)

@@ -2,7 +2,8 @@
 
 One configuration through numpy's array machinery costs ~100 µs (a few hundred tiny calls); these kernels do the same
 work in ~1 µs, which is what IK on every drag event needs. The batch paths stay in numpy (fk.py). They take the chain
-packed as compiled.CompiledChain.packed gives it: P (nj, 28), path (k,), BT (2, 4, 4) (layout in compiled.py).
+packed as compiled.CompiledChain.packed gives it: P (nj, 28), path (k,), BT (2, 4, 4) (layout in compiled.py); fk_pose,
+the single fk, takes it as one flat array (CompiledChain.tip): each array argument costs numba's dispatch time.
 """
 
 from __future__ import annotations
@@ -75,13 +76,25 @@ def _fk_into(P, path, BT, q, T):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def fk_tip(P, path, BT, q, out):  # pragma: no cover - compiled
-    """out (4, 4) <- base · Π A_i(q) along path · tool."""
-    T = np.empty((3, 4))
-    _fk_into(P, path, BT, q, T)
+def fk_pose(F, q, out):  # pragma: no cover - compiled
+    """out (4, 4) <- base · Π A_i(q) along the path · tool, the chain packed in F (compiled.CompiledChain.tip)."""
+    k = int(F[0])
+    nj = int(F[1])
+    o = 2 + k  # base (3 × 4) at o, tool at o + 12, P from o + 24
+    P = F[o + 24 : o + 24 + 28 * nj].reshape((nj, 28))
     for r in range(3):
         for c in range(4):
-            out[r, c] = T[r, c]
+            out[r, c] = F[o + 4 * r + c]
+    for m in range(k):
+        link_step(out, P, int(F[2 + m]), q)
+    # T · tool, the same operations as _mul_full (the tool's top rows are F[o + 12 : o + 24])
+    for r in range(3):
+        t0, t1, t2, t3 = out[r, 0], out[r, 1], out[r, 2], out[r, 3]
+        for c in range(4):
+            v = t0 * F[o + 12 + c] + t1 * F[o + 16 + c] + t2 * F[o + 20 + c]
+            if c == 3:
+                v += t3
+            out[r, c] = v
     out[3, 0] = 0.0
     out[3, 1] = 0.0
     out[3, 2] = 0.0

@@ -7,6 +7,11 @@ each one):
     P[i, 0:12]  pre  (3 × 4, row-major)     P[i, 12:24] post (3 × 4)
     P[i, 24]    1.0 if prismatic            P[i, 25] coordinate index src   P[i, 26] mult   P[i, 27] add
 with joint value v_i = mult · q[src] + add, and `BT` (2, 4, 4) = base, tool. Frames are 3 × 4 (last row implicit).
+
+A single fk (the call every IK step, jog step and readout pays) takes all of that as one flat float array `F`
+(`CompiledChain.tip`), since numba's dispatch costs ~0.1-0.4 µs per array argument:
+    F[0] = k (joints on the path to the tip), F[1] = nj, F[2 : 2 + k] the path (as floats),
+    then base (3 × 4), tool (3 × 4), P (nj × 28), each row-major.
 """
 
 from __future__ import annotations
@@ -53,3 +58,15 @@ class CompiledChain:
         P[:, 26] = self.mult
         P[:, 27] = self.add
         return P, np.ascontiguousarray(self.path), np.stack([self.base, self.tool])
+
+    @cached_property
+    def tip(self) -> Array:
+        """F (2 + k + 24 + 28 nj,): the chain to the tip in one array, fk_pose's argument (module docstring)."""
+        P, path, BT = self.packed
+        head = np.array([path.shape[0], P.shape[0]], dtype=np.float64)
+        return np.concatenate([head, path, BT[0, :3].ravel(), BT[1, :3].ravel(), P.ravel()])
+
+    @cached_property
+    def q_shape(self) -> tuple[int]:
+        """(n,): the shape of one configuration (fk's fast-path check)."""
+        return (self.n,)

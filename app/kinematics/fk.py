@@ -1,10 +1,10 @@
 """Forward kinematics: T = base · A_1(q_1) · … · A_n(q_n) · tool, and the link frames.
 
-A single configuration goes through a compiled kernel (~1 µs); a batch (N, n) through numpy in chunks, with every
-chain constant folded in and its exact zeros skipped (a DH link's constant part is mostly 0 and ±1), which is 3-5×
-faster than stacked (N, 4, 4) matmuls. fk and fk_positions use the leaner evaluator below (_eval_chunk: half-angle
-tan for float64 sin/cos, signed entries, in-place sums, only the entries the output needs); fk_frames and
-workspace.batch_jacobian use the plain 12-entry helpers (_link, _mul_const, _motion).
+A single configuration goes through a compiled kernel (~1 µs of work, ~2 µs a call from Python); a batch (N, n)
+through numpy in chunks, with every chain constant folded in and its exact zeros skipped (a DH link's constant part is
+mostly 0 and ±1), which is 3-5× faster than stacked (N, 4, 4) matmuls. fk and fk_positions use the leaner evaluator
+below (_eval_chunk: half-angle tan for float64 sin/cos, signed entries, in-place sums, only the entries the output
+needs); fk_frames and workspace.batch_jacobian use the plain 12-entry helpers (_link, _mul_const, _motion).
 """
 
 from __future__ import annotations
@@ -42,15 +42,24 @@ def as_q(robot: Robot, q: ArrayLike) -> NDArray[np.float64]:
     return qa
 
 
+_F64 = np.dtype(np.float64)
+
+
 def fk(robot: Robot, q: ArrayLike) -> Array:
     """Tool pose in the world frame [m]: q (n,) -> (4, 4); q (N, n) -> (N, 4, 4). q in [rad | m]."""
+    c = robot.compiled
+    # The per-call cost every IK step, jog step and readout pays: q already the kernel's one array type (float64,
+    # aligned, C-contiguous, writable: flags.carray) and of shape (n,) goes straight to the kernel.
+    if type(q) is np.ndarray and q.dtype is _F64 and q.shape == c.q_shape and q.flags.carray:
+        out = np.empty((4, 4))
+        _kernels.fk_pose(c.tip, q, out)
+        return out
     qa = as_q(robot, q)
     if qa.ndim == 1:
-        P, path, BT = packed(robot)
         out = np.empty((4, 4))
-        _kernels.fk_tip(P, path, BT, kernel_array(qa), out)
+        _kernels.fk_pose(c.tip, kernel_array(qa), out)
         return out
-    return _batch(robot.compiled, qa, np.float64, positions=False)
+    return _batch(c, qa, np.float64, positions=False)
 
 
 def fk_positions(robot: Robot, q: ArrayLike, dtype: type = np.float32) -> NDArray[Any]:

@@ -85,10 +85,10 @@ def test_the_compiled_kernels_are_numbas_after_the_first_call() -> None:
     from app.kinematics import _kernels
 
     # a compiled (or cache-loaded) kernel has put numba's dispatcher in its place: a warm call pays nothing extra
-    assert not isinstance(_kernels.fk_tip, _jit.Kernel)
+    assert not isinstance(_kernels.fk_pose, _jit.Kernel)
     with _jit.interpreted():
-        assert isinstance(_kernels.fk_tip, _jit.Kernel)
-    assert not isinstance(_kernels.fk_tip, _jit.Kernel)
+        assert isinstance(_kernels.fk_pose, _jit.Kernel)
+    assert not isinstance(_kernels.fk_pose, _jit.Kernel)
 
 
 def test_new_argument_types_are_not_compiled_in_the_callers_thread() -> None:
@@ -99,13 +99,11 @@ def test_new_argument_types_are_not_compiled_in_the_callers_thread() -> None:
     from numba.core import event
 
     from app.kinematics import _kernels
-    from app.kinematics.fk import packed
 
     robot = load_scene(ROBOTS / "scara.yaml").robots[0].robot
     q = np.radians([30.0, 10.0, 60.0, 0.0])
     want = fk(robot, q)
-    assert not isinstance(_kernels.fk_tip, _jit.Kernel)  # swapped
-    P, path, BT = packed(robot)
+    assert not isinstance(_kernels.fk_pose, _jit.Kernel)  # swapped
     frozen = q.copy()
     frozen.setflags(write=False)
     threads: list[str] = []
@@ -121,7 +119,7 @@ def test_new_argument_types_are_not_compiled_in_the_callers_thread() -> None:
     event.register("numba:compile", listener)
     try:
         out = np.empty((4, 4))
-        _kernels.fk_tip(P, path, BT, frozen, out)
+        _kernels.fk_pose(robot.compiled.tip, frozen, out)
         assert threading.current_thread().name not in threads
         np.testing.assert_allclose(out, want, rtol=0, atol=1e-12)
         _jit.wait()
@@ -129,7 +127,7 @@ def test_new_argument_types_are_not_compiled_in_the_callers_thread() -> None:
         event.unregister("numba:compile", listener)
     assert _jit.ready()
     again = np.empty((4, 4))
-    _kernels.fk_tip(P, path, BT, frozen, again)  # compiled (or loaded) now
+    _kernels.fk_pose(robot.compiled.tip, frozen, again)  # compiled (or loaded) now
     np.testing.assert_allclose(again, want, rtol=0, atol=1e-12)
     np.testing.assert_array_equal(fk(robot, frozen), want)  # fk hands the kernels a writable copy: no new signature
 
