@@ -18,6 +18,7 @@ leaves the taught corner by at most r. Each blended corner shortens the program 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -104,16 +105,43 @@ def window(robot: Robot, A: Motion, B: Motion, d_in: float, b_blends_on: bool) -
     return lo
 
 
+@dataclass(frozen=True, eq=False)
+class SolvedPath:
+    """A Cartesian move's joint values q (k, n) solved along its tool path at local times t (k,) [s], warm-started
+    from q0 (n,): what plan's unblended pass found, reused when the blended pass asks for exactly the same."""
+
+    t: Array
+    q0: Array
+    q: Array
+
+    def matches(self, t: Array, q0: Array) -> bool:
+        """True when solving at times t from q0 is the same computation, bit for bit (so it gives the same q)."""
+        return self.t.tobytes() == t.tobytes() and self.q0.tobytes() == q0.tobytes()
+
+
 class _TooWide(Exception):
     """The sampled blend left the radius (only possible for a MoveJ/Cartesian mix, whose window is a bound)."""
 
 
-def _pure(robot: Robot, program: Program, m: Motion, t: Array, q_prev: Array, rest0: bool, rest1: bool) -> Samples:
-    """Samples of motion m alone at local times t (k,); rest0/rest1: it starts/ends at rest (qd = 0 there)."""
+def _pure(
+    robot: Robot,
+    program: Program,
+    m: Motion,
+    t: Array,
+    q_prev: Array,
+    rest0: bool,
+    rest1: bool,
+    known: SolvedPath | None,
+) -> Samples:
+    """Samples of motion m alone at local times t (k,); rest0/rest1: it starts/ends at rest (qd = 0 there); known: the
+    move's path solved already (used when it was solved at the same times from the same q_prev)."""
     if not m.cartesian:
         q, qd, qdd = m.joint(t)
         return t, q, qd, qdd
-    q = solve_path(robot, program, m, m.poses(t), q_prev, t, "")
+    if known is not None and known.matches(t, q_prev):
+        q = known.q.copy()
+    else:
+        q = solve_path(robot, program, m, m.poses(t), q_prev, t, "")
     qd = _gradient(q, t)
     qdd = _gradient(qd, t)
     if rest0:
@@ -154,13 +182,21 @@ def _blend(robot: Robot, program: Program, A: Motion, B: Motion, D: float, rate:
 
 
 def blended_samples(
-    robot: Robot, program: Program, motions: list[Motion], rate: float, steps: int | None
+    robot: Robot,
+    program: Program,
+    motions: list[Motion],
+    rate: float,
+    steps: int | None,
+    solved: dict[int, SolvedPath] | None = None,
 ) -> tuple[Array, Array, Array, Array, list[tuple[float, float, float]]]:
     """Sample a program whose corners blend: (t (M,) [s], q, qd, qdd (M, n), per move (t0, t1, t_end) [s]: when it
     starts, when its own motion ends, when its dwell ends). Consecutive moves overlap over their blend windows.
 
     motions: the program's moves from plan's unblended pass (so each starts where the previous one ended). rate [Hz],
-    or steps: samples a move (each move is sampled at (steps − 1) / its duration). Raises PlanError."""
+    or steps: samples a move (each move is sampled at (steps − 1) / its duration). solved: that pass's IK paths by
+    move index; a move sampled here at the same times from the same start reuses its path instead of solving it
+    again. Raises PlanError."""
+    solved = solved or {}
     n = robot.n
     t_parts: list[Array] = []
     q_parts: list[Array] = []
@@ -190,7 +226,8 @@ def blended_samples(
         if m.T > 0:
             d_out = window(robot, m, motions[i + 1], d_in, blends(motions, i + 1)) if blends(motions, i) else 0.0
             while True:
-                pure = _pure(robot, program, m, _local(d_in, m.T - d_out, rate_of(m)), q_prev, d_in == 0, d_out == 0)
+                t_pure = _local(d_in, m.T - d_out, rate_of(m))
+                pure = _pure(robot, program, m, t_pure, q_prev, d_in == 0, d_out == 0, solved.get(i))
                 if d_out <= 0:
                     blend = None
                     break
@@ -220,4 +257,4 @@ def blended_samples(
     return t, np.concatenate(q_parts), np.concatenate(qd_parts), np.concatenate(qdd_parts), spans
 
 
-__all__ = ["PlanError", "blended_corners", "blended_samples", "blends", "window"]
+__all__ = ["PlanError", "SolvedPath", "blended_corners", "blended_samples", "blends", "window"]

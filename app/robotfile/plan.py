@@ -29,7 +29,7 @@ from app.kinematics import Robot, fk, rne
 from app.kinematics.chain import Array
 from app.kinematics.transforms import matrix_to_rpy
 
-from .blend import blended_corners, blended_samples
+from .blend import SolvedPath, blended_corners, blended_samples
 from .motion import (
     DEFAULT_RATE,
     MAX_SAMPLES,
@@ -129,11 +129,14 @@ def plan(
         count += t.shape[0] - k0
 
     motions: list[Motion] = []
+    solved: dict[int, SolvedPath] = {}  # the Cartesian moves' IK paths, for the blended pass to reuse
     for i, move in enumerate(program.moves):
         i0, t_begin = max(count - 1, 0), t_now
         motion = make_motion(robot, program, i, q)
         motions.append(motion)
         ts, qs, qds, qdds = _sample_move(robot, program, motion, rate, steps)
+        if motion.cartesian and ts.shape[0] > 1:
+            solved[i] = SolvedPath(ts, motion.q0, qs)
         if ts.shape[0] > 1:
             add(ts, qs, qds, qdds)
             t_now += float(ts[-1])
@@ -154,8 +157,9 @@ def plan(
         add(np.zeros(1), q[None].copy(), np.zeros((1, robot.n)), np.zeros((1, robot.n)))
     if blended_corners(motions):
         # the unblended pass above found where each move ends (IK for the Cartesian ones) and refused any pose out
-        # of reach; the blended plan resamples the program with its corners rounded
-        t, q, qd, qdd, spans = blended_samples(robot, program, motions, rate, steps)
+        # of reach; the blended plan resamples the program with its corners rounded, reusing the IK of a move that
+        # it samples exactly as that pass did (a move that blends with neither neighbour)
+        t, q, qd, qdd, spans = blended_samples(robot, program, motions, rate, steps, solved)
         segments = []
         for i, (motion, (t0, t1, t_end)) in enumerate(zip(motions, spans, strict=True)):
             i0 = int(np.searchsorted(t, t0 - 1e-9))

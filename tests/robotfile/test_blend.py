@@ -197,3 +197,31 @@ def test_traj_command_writes_the_blended_program(tmp_path, puma, corners) -> Non
     assert float(rows[-1][0]) == pytest.approx(traj.duration)
     xyz = np.array([[float(v) for v in r[19:22]] for r in rows[1:]])  # x y z columns, in the robot file's metres
     assert np.allclose(xyz, fk(puma, traj.q)[:, :3, 3], atol=1e-8)
+
+
+def test_blended_plan_solves_an_unblended_move_once_and_the_same(monkeypatch) -> None:
+    # The seed Puma program (robots/puma560_seed.program.yaml): its MoveC (move 5) blends with neither neighbour, so
+    # the blended pass samples it at the times and from the start the unblended pass did and reuses that IK path.
+    # The plan must be bit for bit the one that solves it again.
+    from app.robotfile import blend
+    from app.robotfile.program import load_program
+
+    program, robot = load_program(ROBOTS / "puma560_seed.program.yaml")
+    q0 = program.waypoint("qn").q
+    solved: list[int] = []  # the moves the blended pass solves by IK
+    real = blend.solve_path
+
+    def counting(robot, program, motion, *rest):
+        solved.append(motion.index)
+        return real(robot, program, motion, *rest)
+
+    monkeypatch.setattr(blend, "solve_path", counting)
+    reused = plan(robot, program, q0)
+    assert program.moves[4].kind == "MoveC" and 4 not in solved and solved
+    solved.clear()
+    monkeypatch.setattr(blend.SolvedPath, "matches", lambda self, t, q0: False)
+    again = plan(robot, program, q0)
+    assert 4 in solved
+    for name in ("t", "q", "qd", "qdd"):
+        assert getattr(reused, name).tobytes() == getattr(again, name).tobytes()
+    assert reused.segments == again.segments and reused.markers == again.markers
