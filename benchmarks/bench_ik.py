@@ -129,7 +129,8 @@ def main() -> None:
     print(f"{N} random reachable targets per robot, tol {tol:g} (verified); times in ms; load {os.getloadavg()[0]:.2f}")
     print("('!' after a path time: no 5 cm line from the first 10 targets solved; the time is of a path that stops)")
     head = (
-        f"{'robot':<18}{'mask':<8}{'cold ok':>9}{'warm ok':>9}{'cold med':>10}{'cold p95':>10}"
+        f"{'robot':<18}{'mask':<8}{'cold ok':>9}{'warm ok':>9}{'cold med':>10}{'cold mean':>10}{'cold p95':>10}"
+        f"{'cold p99':>10}{'cold max':>10}"
         f"{'warm med':>10}{'warm p95':>10}{'solved µs':>10}{'batch/s':>10}{'1 thr/s':>10}{'warm b/s':>10}"
         f"{'path ms':>9}{'false ok':>9}"
     )
@@ -161,7 +162,8 @@ def main() -> None:
         mask = "".join("xyzXYZ"[i] if m else "-" for i, m in enumerate(np.asarray(robot.task_mask) != 0))
         print(
             f"{robot.name[:17]:<18}{mask:<8}{100 * vc.mean():>8.1f}%{100 * vw.mean():>8.1f}%"
-            f"{1e3 * np.median(tc):>10.3f}{1e3 * np.percentile(tc, 95):>10.3f}"
+            f"{1e3 * np.median(tc):>10.3f}{1e3 * np.mean(tc):>10.3f}{1e3 * np.percentile(tc, 95):>10.3f}"
+            f"{1e3 * np.percentile(tc, 99):>10.3f}{1e3 * np.max(tc):>10.3f}"
             f"{1e3 * np.median(tw):>10.3f}{1e3 * np.percentile(tw, 95):>10.3f}{t_solved:>10.1f}"
             f"{vb.sum() / tb:>10.0f}{vb1.sum() / tb1:>10.0f}{vbw.sum() / tbw:>10.0f}"
             f"{t_path:>8.2f}{'' if path_ok else '!':1}{false_ok:>9d}"

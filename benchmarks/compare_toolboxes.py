@@ -20,8 +20,8 @@ Measured (time.perf_counter, after a warm-up call, medians of --repeat runs; num
   the limits, for both. rtb ik_LM's tol bounds E = ½ eᵀWe (the masked squared error / 2), so tol = ½·1e-18 is what makes
   |e| <= 1e-9; every answer of every solver is re-verified with Pendant's fk: masked position error <= 1e-9 m, masked
   rotation error <= 1e-9 rad, joints inside the limits. Reported: verified success %, the solver's own claimed success %
-  (where it differs), median time per solve (all targets), and batch throughput (Pendant ik on the (N, 4, 4) stack;
-  rtb has no batch IK: N / its loop time). Pinocchio ships no IK solver and is not in these rows.
+  (where it differs), median, mean, p99 and max time per solve (all targets), and batch throughput (Pendant ik on the
+  (N, 4, 4) stack; rtb has no batch IK: N / its loop time). Pinocchio ships no IK solver and is not in these rows.
 - workspace [samples/s]: Pendant workspace(robot, N, seed) (float32 tool positions) vs uniform samples inside the limits
   pushed through rtb ets().eval / pinocchio's loop, keeping the tool position.
 - jtraj / ctraj [µs per call, 100 steps]: app.jtraj vs rtb.jtraj, app.ctraj vs rtb.ctraj (SE3 ends built beforehand).
@@ -119,6 +119,17 @@ def calls_for(f: Callable[[], object], budget_s: float = 0.05) -> int:
 
 def timed(f: Callable[[], object], repeat: int, budget_s: float = 0.05) -> float:
     return per_call(f, calls_for(f, budget_s), repeat)
+
+
+def per_solve_ms(times: np.ndarray) -> dict[str, float]:
+    """Median, mean, p99 and max of per-solve times [s], in ms (the tail is the cold start's restarts)."""
+    ms = 1e3 * times
+    return {
+        "median": float(np.median(ms)),
+        "mean": float(ms.mean()),
+        "p99": float(np.percentile(ms, 99)),
+        "max": float(ms.max()),
+    }
 
 
 # --- robots in each peer ---------------------------------------------------------------------------------------------
@@ -390,7 +401,7 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
             qs_p[k] = res.q
         ok_p = verified(robot, qs_p, T_targets)
         row_ok: dict[str, Any] = {"pendant": f"{100 * ok_p.mean():.1f}%"}
-        row_t: dict[str, Any] = {"pendant": 1e3 * float(np.median(times_p))}
+        stats_p = per_solve_ms(times_p)
         tb = []
         for _ in range(R):
             t0 = time.perf_counter()
@@ -408,7 +419,6 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
         finally:
             numba.set_num_threads(threads)
         row_b1: dict[str, Any] = {"pendant": K / statistics.median(tb1)}
-        row_mean: dict[str, Any] = {"pendant": 1e3 * float(np.mean(times_p))}
         if ets is not None:
             qs_r = np.empty((K, n))
             claimed = np.empty(K, dtype=bool)
@@ -424,13 +434,18 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
             row_ok["ets"] = f"{100 * ok_r.mean():.1f}%" + (
                 f" ({100 * claimed.mean():.0f}% cl.)" if (claimed != ok_r).any() else ""
             )
-            row_t["ets"] = 1e3 * float(np.median(times_r))
+            stats_r = per_solve_ms(times_r)
             row_b["ets"] = K / float(times_r.sum())
             row_b1["ets"] = row_b["ets"]
-            row_mean["ets"] = 1e3 * float(np.mean(times_r))
         t.add(f"IK {label}: verified success", f"of {K}", "info", **row_ok)
-        t.add(f"IK {label}: median per solve", "ms", "time", **row_t)
-        t.add(f"IK {label}: mean per solve", "ms", "time", **row_mean)
+        for stat, v in stats_p.items():
+            t.add(
+                f"IK {label}: {stat} per solve",
+                "ms",
+                "time",
+                pendant=v,
+                **({} if ets is None else {"ets": stats_r[stat]}),
+            )
         t.add(f"IK {label}: batch ({threads} threads)", "solves/s", "rate", **row_b)
         t.add(f"IK {label}: batch (1 thread)", "solves/s", "rate", **row_b1)
 
