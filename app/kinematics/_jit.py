@@ -68,9 +68,15 @@ _interpreted = False  # inside interpreted(): every kernel runs as Python
 _probe = threading.local()  # .active: a cache miss aborts the compile (see _load_cached)
 
 
+_F64 = np.dtype(np.float64)
+
+
 def kernel_array(a: Any) -> np.ndarray:
     """a as float64, C-contiguous and writable: the one array type the kernels are compiled for. numba types a
-    read-only array (a frozen waypoint's q) apart, as a new signature to compile; such an a is copied."""
+    read-only array (a frozen waypoint's q) apart, as a new signature to compile; such an a is copied. An a that is
+    one already (float64, aligned, C-contiguous, writable: flags.carray) is returned as it is, at once."""
+    if type(a) is np.ndarray and a.dtype is _F64 and a.flags.carray:
+        return a
     out = np.ascontiguousarray(a, dtype=np.float64)
     return out if out.flags.writeable else out.copy()
 

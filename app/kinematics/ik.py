@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _ik_closed_kernels, _ik_kernels, ik_analytic
+from ._jit import kernel_array
 from ._threads import run_chunks
 from .chain import Array, Robot
 from .fk import packed
@@ -69,6 +70,29 @@ class IKResult:
     reason: str = ""
     config: str = ""
     method: str = "numerical"
+
+
+_new = object.__new__
+
+
+def _solved(
+    q: Array, pe: float, re: float, iters: int, used: int, config: str = "", method: str = "numerical"
+) -> IKResult:
+    """A successful IKResult without the dataclass __init__: its nine frozen-field sets cost more than a warm solve's
+    whole compiled work (~2.7 µs against ~1 µs, measured 2026-12-17); the fields are IKResult's, the same values."""
+    r = _new(IKResult)
+    r.__dict__.update(
+        q=q,
+        success=True,
+        position_error=pe,
+        rotation_error=re,
+        iterations=iters,
+        restarts_used=used,
+        reason="",
+        config=config,
+        method=method,
+    )
+    return r
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,6 +171,8 @@ class _Plan(NamedTuple):
     F: Array  # the closed form's constants for _ik_closed_kernels (ik_analytic.kernel_pack; empty when not closed)
     Ix: NDArray[np.int64]
     rows: int  # the rows _ik_closed_kernels.closed_form needs for every solution
+    every: NDArray[np.bool_]  # ik_analytic.allowed(robot, None): every configuration
+    labels: tuple[str, ...]  # ik_analytic.labels(robot): the label of each configuration code
 
 
 def _mask_key(robot: Robot, mask: ArrayLike | None) -> tuple[float, ...] | None:
@@ -186,7 +212,8 @@ def _make_plan(
     S_measure[1] = 0.0
     closed = ik_analytic.applies(robot, w)
     F, Ix, rows = ik_analytic.kernel_pack(robot, S, S_polish, L) if closed else (np.empty(0), np.empty(0, np.int64), 0)
-    return _Plan(robot.n, P, path, BT, L, cold, w, S, S_polish, S_measure, closed, F, Ix, rows)
+    every, labels = ik_analytic.allowed(robot, None), ik_analytic.labels(robot)
+    return _Plan(robot.n, P, path, BT, L, cold, w, S, S_polish, S_measure, closed, F, Ix, rows, every, labels)
 
 
 def _plan(robot: Robot, mask: ArrayLike | None, tol: float, max_iter: int, restarts: int, seed: int) -> _Plan:
@@ -241,35 +268,32 @@ def ik(
     N restarts'.
     """
     # The single solve is the drag / jog / path hot path: a warm solve is ~2 µs of compiled work, so the Python here
-    # is kept to a few cheap checks (settings come validated from a cache; finiteness is checked in the kernel).
-    T = np.ascontiguousarray(T_target, dtype=np.float64)
-    if method not in ("auto", "numerical"):
-        raise ValueError(f"method must be 'auto' or 'numerical', got {method!r}")
+    # is kept to a few cheap checks (settings come validated from a cache; finiteness is checked in the kernel), and
+    # arrays that are already the kernels' one type are not copied (kernel_array).
+    T = kernel_array(T_target)
     if T.shape != (4, 4):
         if T.ndim == 3 and T.shape[1:] == (4, 4):
             return ik_batch(robot, T, q0, mask, tol, max_iter, restarts, seed)
         _as_target(T)  # raises the shape error
+    if method != "auto" and method != "numerical":
+        raise ValueError(f"method must be 'auto' or 'numerical', got {method!r}")
     p = _plan(robot, mask, tol, max_iter, restarts, seed)
     n = p.n
-    if q0 is None:
-        qa = p.cold
-    else:
-        qa = np.ascontiguousarray(q0, dtype=np.float64)
-        if qa.shape != (n,):
-            raise ValueError(f"{robot.name}: q0 must be {n} finite joint values, got {qa!r}")
+    qa = p.cold if q0 is None else kernel_array(q0)
+    if qa.shape != (n,):
+        raise ValueError(f"{robot.name}: q0 must be {n} finite joint values, got {qa!r}")
     bad = 0
     if config is not None or (p.closed and method == "auto"):
         if not p.closed:
             raise ValueError(f"{robot.name}: config= needs a closed-form geometry and the mask it solves")
-        if not (T.flags.writeable and qa.flags.writeable):  # a read-only array is another type: another compile
-            T, qa = np.array(T), np.array(qa)
         row = np.empty((1, n + 7))
         mode = _ik_closed_kernels.NEAREST if q0 is None else _ik_closed_kernels.NEAREST_WARM
-        bad = _ik_closed_kernels.closed_form(p.F, p.Ix, ik_analytic.allowed(robot, config), T, qa, mode, row)[0]
+        allowed = p.every if config is None else ik_analytic.allowed(robot, config)
+        bad = _ik_closed_kernels.closed_form(p.F, p.Ix, allowed, T, qa, mode, row)[0]
         if bad == 0:
-            pe, re, iters = row[0, n : n + 3].tolist()
-            label = ik_analytic.code_label(robot, row[0, n + _ik_kernels.NI])
-            return IKResult(row[0, :n], True, pe, re, int(iters), 0, config=label, method="closed form")
+            v = row[0, n:].tolist()  # position error, rotation error, iterations, restarts, success, code
+            label = p.labels[int(v[_ik_kernels.NI])]
+            return _solved(row[0, :n], v[0], v[1], int(v[2]), 0, label, "closed form")
         if bad == _ik_closed_kernels.NOT_FOUND:
             bad = 0
             closed = _closed_failure(robot, T, qa, p, config)
@@ -361,7 +385,7 @@ def _result(robot: Robot, T: Array, out: Array, w: Array, tol: float) -> IKResul
     pe, re, iters, used, ok = out[n:].tolist()
     q = out[:n]  # out is this call's own buffer: no copy needed
     if ok > 0.5:
-        return IKResult(q, True, pe, re, int(iters), int(used))
+        return _solved(q, pe, re, int(iters), int(used))
     why = _reason(robot, q, T, w, tol, pe, re, int(iters), int(used))
     return IKResult(q, False, pe, re, int(iters), int(used), why)
 
@@ -475,13 +499,13 @@ def ik_solutions(
     max_solutions: keep at most this many (None: all). Solutions equal within 1e-7 on every joint count once.
     """
     # Finiteness is checked by the closed-form kernel (numpy's reductions would cost more than its whole solve).
-    T = np.array(T_target, dtype=np.float64)  # a writable copy: a read-only array is another type for numba
+    T = kernel_array(T_target)
     if T.shape != (4, 4):
         _as_target(T)  # raises the shape error
         raise ValueError("ik_solutions takes one (4, 4) target")
     p = _plan(robot, mask, tol, max_iter, 0, seed)
     n = p.n
-    ref = np.array(p.cold if q_current is None else q_current, dtype=np.float64)
+    ref = p.cold if q_current is None else kernel_array(q_current)
     if ref.shape != (n,):
         raise _bad_ref(robot, ref)
     cap = max_solutions if max_solutions is not None else 1 << 30
@@ -501,11 +525,11 @@ def _all_closed_form(robot: Robot, T: Array, ref: Array, p: _Plan, cap: int) -> 
     """Every solution from one compiled call (_ik_closed_kernels.closed_form, mode ALL): here only named and wrapped."""
     n = p.n
     out = np.empty((p.rows, n + 7))
-    every = ik_analytic.allowed(robot, None)  # not read in this mode; the same type as ik passes
-    k_in, k_out, flags = _ik_closed_kernels.closed_form(p.F, p.Ix, every, T, ref, _ik_closed_kernels.ALL, out)
+    # p.every is not read in this mode; it is the same type as ik passes
+    k_in, k_out, flags = _ik_closed_kernels.closed_form(p.F, p.Ix, p.every, T, ref, _ik_closed_kernels.ALL, out)
     if k_in < 0:
         raise ValueError("T_target has non-finite entries") if k_in == -_ik_kernels.BAD_TARGET else _bad_ref(robot, ref)
-    names = ik_analytic.labels(robot)
+    names = p.labels
     inside = SolutionRows(out[: min(k_in, cap)], n, names)
     outside = SolutionRows(out[k_in : k_in + k_out], n, names, robot)
     beyond = not k_in and not k_out and bool(flags & ik_analytic.K.FLAG_BEYOND)

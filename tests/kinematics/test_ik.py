@@ -94,6 +94,28 @@ def test_already_solved_returns_at_once() -> None:
     np.testing.assert_array_equal(res.q, q)
 
 
+def test_solved_results_are_whole_frozen_ik_results() -> None:
+    # a successful solve builds its IKResult without the dataclass __init__ (ik._solved, the hot path): it must
+    # still be a whole, frozen IKResult of both methods, and the caller's arrays are passed to the kernels uncopied
+    # but never written (q0 and T as the caller gave them: float64, C-contiguous, writable)
+    import dataclasses
+
+    r = robot("puma560.yaml")
+    q = np.radians([10, 60, -120, 20, 40, 30])
+    T = fk(r, q)
+    q0, T0 = q + 0.01, T.copy()
+    for method in ("auto", "numerical"):
+        res = single(r, T, q0=q0, method=method)
+        assert res.success and vars(res).keys() == {f.name for f in dataclasses.fields(IKResult)}
+        assert res.method == ("closed form" if method == "auto" else "numerical")
+        assert res.reason == "" and (res.config != "") == (method == "auto")
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            res.success = False  # type: ignore[misc]
+        assert dataclasses.replace(res, success=False).q is res.q
+        np.testing.assert_array_equal(q0, q + 0.01)
+        np.testing.assert_array_equal(T, T0)
+
+
 def test_beyond_reach_fails_with_a_reason() -> None:
     r = robot("puma560.yaml")
     res = single(r, transl(2.0, 0.0, 0.5), restarts=5)
