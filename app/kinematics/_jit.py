@@ -29,7 +29,8 @@ second copy of any formula. What happens on such a call:
 - otherwise, with background compilation on (the default; a one-shot command turns it off, see `set_background`),
   one daemon thread compiles what was asked for, and warm.exercise, once (numba saves the results to its cache, so
   this happens once per install), while the callers keep getting the plain-Python answers; a notice says so once on
-  stderr;
+  stderr. A server hands the compiling to a child process (`compile_in_background(compiler=...)`): numba holds the
+  interpreter lock while it compiles, for minutes, and every tab's slider move then waited on it;
 - once a kernel is compiled for every argument type seen, it puts numba's dispatcher in its place in its module, so a
   warm call costs exactly what a plain `@numba.njit` call costs.
 
@@ -40,14 +41,16 @@ dispatcher hands such calls back to the Kernel (`_unmatched`), which treats them
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import functools
 import os
 import queue
+import subprocess
 import sys
 import threading
 import types
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -66,6 +69,8 @@ _held = False  # the worker waits for its start (compile_in_background's `after`
 _python_modules: dict[int, dict[str, Any]] = {}  # id(a kernel module's globals) -> their plain-Python copy
 _interpreted = False  # inside interpreted(): every kernel runs as Python
 _probe = threading.local()  # .active: a cache miss aborts the compile (see _load_cached)
+_compiler: list[str] | None = None  # the command that fills numba's cache in a child process (compile_in_background)
+_child: subprocess.Popen[bytes] | None = None  # that process while it runs
 
 
 _F64 = np.dtype(np.float64)
@@ -310,13 +315,25 @@ def register_exercise(fn: Callable[[], None]) -> None:
             _exercises.append(fn)
 
 
-def compile_in_background(after: threading.Event | None = None, timeout: float | None = None) -> None:
+def compile_in_background(
+    after: threading.Event | None = None, timeout: float | None = None, compiler: Sequence[str] | None = None
+) -> None:
     """Start loading (or compiling) every kernel on the worker thread now, e.g. when a server starts; callers get
     plain-Python answers meanwhile, and the notice is printed once if something has to be compiled.
 
     after: the worker begins once this event is set, or timeout [s] has passed (a server: once its first page is
     built). Until then every kernel runs as Python and numba is not even imported: its import and set-up (~1.5 s of
-    CPU) would take the interpreter lock from that first page in turns."""
+    CPU) would take the interpreter lock from that first page in turns.
+    compiler: a command (argv) that compiles every kernel into numba's cache in a process of its own and exits when
+    this process's end of its stdin closes (a server passes `pendant warm-up`'s, app/commands/warm_up.py). It runs
+    once, at the first kernel numba's cache lacks, while the worker waits; the worker then loads the kernels from
+    the cache. Compiling here holds this interpreter's lock for minutes: a server's slider moves took 50-70 ms
+    (p99 200-450 ms) meanwhile, measured 2026-12-17. What the child did not compile (an argument type only this
+    process met), or everything when it fails, is compiled here as before."""
+    global _compiler
+    with _lock:
+        if compiler is not None and _compiler is None:
+            _compiler = list(compiler)
     _submit(None, None if after is None else (after, timeout))
 
 
@@ -368,8 +385,45 @@ def _load_or_compile(kernel: Kernel, sig: tuple[Any, ...]) -> None:
     if not _load_cached(kernel.dispatcher, sig):
         if _worker is not None and _worker.name == WORKER:
             _notice()
-        kernel.dispatcher.compile(sig)
+        if not (_compile_in_child() and _load_cached(kernel.dispatcher, sig)):
+            kernel.dispatcher.compile(sig)
     kernel._mark(sig)
+
+
+def _compile_in_child() -> bool:
+    """On the worker, at the first cache miss: run the compiler command (compile_in_background) and wait for it.
+    True when it ran now and succeeded (the cache holds what it compiled); False when there is none, it ran before
+    or it failed (said on stderr), so the caller compiles in this process."""
+    global _compiler, _child
+    with _lock:
+        argv, _compiler = _compiler, None  # once
+    if argv is None:
+        return False
+    try:
+        # stdin stays open: the child quits when it closes (this process ended, even by a signal). No stdout (it
+        # says when it is done), stderr kept for a failure.
+        child = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    except OSError as e:
+        print(f"Pendant: the kernel compiler did not start ({e}); compiling in this process", file=sys.stderr)
+        return False
+    _child = child
+    assert child.stderr is not None
+    err = child.stderr.read().decode(errors="replace").strip()
+    code = child.wait()
+    _child = None
+    if code != 0:
+        last = err.splitlines()[-1] if err else ""
+        print(f"Pendant: the kernel compiler failed (exit code {code}: {last}); compiling here", file=sys.stderr)
+        return False
+    return True
+
+
+@atexit.register
+def _stop_child() -> None:
+    """A server that ends while its compiler runs takes it along (it would also see its stdin close)."""
+    child = _child
+    if child is not None and child.poll() is None:
+        child.terminate()
 
 
 def _miss(kernel: Kernel, sig: tuple[Any, ...]) -> None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -62,11 +62,14 @@ def warm_up() -> None:
     _jit.compile_now()
 
 
-def warm_up_in_background(after: threading.Event | None = None, timeout: float | None = None) -> None:
+def warm_up_in_background(
+    after: threading.Event | None = None, timeout: float | None = None, compiler: Sequence[str] | None = None
+) -> None:
     """Start what warm_up does on a background thread and return at once (kernels run as Python meanwhile); prints
     _jit.NOTICE once on stderr if something has to be compiled. after/timeout [s]: begin once the event is set or
-    the time has passed (a server's first page, see _jit.compile_in_background)."""
-    _jit.compile_in_background(after, timeout)
+    the time has passed (a server's first page); compiler: the command that compiles in a child process (see
+    _jit.compile_in_background)."""
+    _jit.compile_in_background(after, timeout, compiler)
 
 
 def wait() -> None:

@@ -61,7 +61,10 @@ def warm_up(first_page: threading.Event) -> None:
     app/mesh_primitives.py.)"""
     from app.kinematics.warm import warm_up_in_background
 
-    warm_up_in_background(after=first_page, timeout=FIRST_PAGE_WAIT)
+    from . import compiler
+
+    # a fresh install compiles in a child process: in this one numba would hold the interpreter lock from the tabs
+    warm_up_in_background(after=first_page, timeout=FIRST_PAGE_WAIT, compiler=compiler.command())
     first_page.wait(FIRST_PAGE_WAIT)
     from app.collision import backend  # noqa: F401  (coal: about a second to import)
 

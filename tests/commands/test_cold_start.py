@@ -64,6 +64,9 @@ def served_on_an_empty_cache(tmp_path: Path) -> Iterator[str]:
         assert m is not None, "".join(lines)
         yield m.group(1)
         assert wait_printed(re.escape(NOTICE)) is not None, "".join(lines)  # compiling in the background: said
+        # ... in a child process (app/ui/compiler.py), not under the server's interpreter lock
+        assert wait_until(lambda: _compilers(proc.pid), timeout=60), "no compiler process"
+        compilers = _compilers(proc.pid)
     finally:
         proc.terminate()
         proc.wait(20)
@@ -71,6 +74,28 @@ def served_on_an_empty_cache(tmp_path: Path) -> Iterator[str]:
     out = "".join(lines)
     assert out.count(NOTICE) == 1, out  # ... once
     assert "Traceback" not in out, out
+    # a server that stops takes its compiler along
+    assert wait_until(lambda: not any(_alive(pid) for pid in compilers), timeout=20), compilers
+
+
+def _compilers(pid: int) -> list[int]:
+    """The pids of a process's children that run the kernel compiler (Linux /proc)."""
+    out = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        for child in (task / "children").read_text().split():
+            cmdline = Path(f"/proc/{child}/cmdline").read_bytes()
+            if b"app.ui.compiler" in cmdline:
+                out.append(int(child))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    """True while pid runs (a zombie waiting for its parent to reap it has ended)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except FileNotFoundError:
+        return False
+    return state != "Z"
 
 
 def test_a_page_served_on_an_empty_numba_cache_has_sliders_that_move_the_scene(tmp_path: Path) -> None:

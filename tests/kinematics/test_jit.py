@@ -157,3 +157,84 @@ print("ok")
         [sys.executable, "-c", script], cwd=ROBOTS.parent, capture_output=True, text=True, timeout=1200
     )
     assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr[-3000:]
+
+
+# A kernel module of its own for the compiler tests: one tiny kernel (compiled in a second or two), registered as the
+# app's floors register theirs, so the worker's exercise and `compile_now` cover it.
+TINY = """
+import numpy as np
+from app.kinematics import _jit
+
+_jit._exercises.clear()  # only this module's kernel: the app's would take minutes to compile
+
+@_jit.njit(cache=True)
+def twice(x):
+    out = np.empty_like(x)
+    for i in range(x.shape[0]):
+        out[i] = 2.0 * x[i]
+    return out
+
+_jit.register_exercise(lambda: twice(np.arange(3.0)))
+"""
+# The server's side (compile_in_background with a compiler command): which threads numba compiled in, and the answer.
+PARENT = """
+import sys, threading
+import numpy as np
+from numba.core import event
+import tiny
+from app.kinematics import _jit
+
+compiled_in = []
+
+class Compiles(event.Listener):
+    def on_start(self, ev):
+        if not getattr(_jit._probe, "active", False):  # not a cache probe (aborted at a miss) but a compile
+            compiled_in.append(threading.current_thread().name)
+
+    def on_end(self, ev):
+        pass
+
+event.register("numba:compile", Compiles())
+_jit.compile_in_background(compiler=sys.argv[1:])
+_jit.wait()
+assert _jit.ready() and not isinstance(tiny.twice, _jit.Kernel)  # compiled (swapped into its module) ...
+assert list(tiny.twice(np.arange(3.0))) == [0.0, 2.0, 4.0]
+print("compiled here:", len(compiled_in))  # ... by numba in this process, or loaded from the child's cache
+"""
+# The compiler: as app/ui/compiler.py's main (the same watch on its stdin), for the tiny module only.
+CHILD = (
+    "import sys; sys.path.insert(0, '.'); from app.ui.compiler import exit_with_server; exit_with_server(); "
+    "import tiny; from app.kinematics import _jit; _jit.compile_now()"
+)
+
+
+def _run_parent(tmp_path: Path, compiler: list[str]) -> subprocess.CompletedProcess[str]:
+    (tmp_path / "tiny.py").write_text(TINY)
+    (tmp_path / "cache").mkdir(exist_ok=True)
+    env = {
+        **__import__("os").environ,
+        "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
+        "PYTHONPATH": f"{tmp_path}:{ROBOTS.parent}",
+    }
+    return subprocess.run(
+        [sys.executable, "-c", PARENT, *compiler], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+    )
+
+
+def test_a_compiler_process_fills_the_cache_and_the_worker_only_loads(tmp_path: Path) -> None:
+    """compile_in_background(compiler=...): on an empty cache the worker runs the compiler command (a server's child
+    process, app/ui/compiler.py) and loads what it compiled; numba compiles nothing in the server's process, so its
+    interpreter lock stays with the tabs. The notice is printed once all the same."""
+    done = _run_parent(tmp_path, [sys.executable, "-c", CHILD])
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "compiled here: 0" in done.stdout, done.stdout
+    assert done.stderr.count(_jit.NOTICE) == 1, done.stderr
+
+
+def test_a_failing_compiler_process_leaves_the_compile_to_the_worker(tmp_path: Path) -> None:
+    """A compiler that fails (here: exits with code 3 at once) is said on stderr, and the worker compiles in its own
+    process as it did without one: the kernel still ends up compiled, with the same answer."""
+    done = _run_parent(tmp_path, [sys.executable, "-c", "raise SystemExit(3)"])
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "the kernel compiler failed (exit code 3" in done.stderr, done.stderr
+    assert "compiled here: 0" not in done.stdout, done.stdout
