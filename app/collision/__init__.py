@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 from app.kinematics import Robot, warm
 from app.robotfile.scene import Scene, scene_of_robot
 
-from .world import CollisionWorld, Contact, PathCheck, Status
+from .collision_world import CollisionWorld, Contact, PathCheck, Status
 
 _worlds: weakref.WeakKeyDictionary[Robot | Scene, CollisionWorld] = weakref.WeakKeyDictionary()
 _lock = threading.Lock()

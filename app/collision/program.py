@@ -14,7 +14,7 @@ from app.robotfile.program import Program
 from app.robotfile.scene import Scene
 
 from . import world
-from .world import Contact
+from .collision_world import Contact
 
 
 @dataclass(frozen=True)
