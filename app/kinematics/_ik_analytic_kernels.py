@@ -30,7 +30,7 @@ import numpy as np
 
 from ._ik_kernels import _log_err, _norms
 from ._jit import njit
-from ._kernels import _fk_into
+from ._kernels import _fk_into, fk_resume
 
 SPHERICAL = 1
 PARALLEL = 2
@@ -125,16 +125,23 @@ def _inv_apply(T, p, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
-    """The planar 2R Rz(v_a) · Kc · Rz(v_b) · x = y in the xy plane (Kc maps z to ±z): rows (v_a, v_b, cross) into
-    out (2, 3), cross = (link 1 × link 2) · z, the elbow's side; returns (count, flags). x, y (3,) points; only their
-    xy parts enter."""
+def _plane(Kc, x):  # pragma: no cover - compiled
+    """(p (2), u1 (2), u2 (2)) of the planar 2R of _planar: Kc · Rz(v_b) · x has xy p + cos v_b · u1 + sin v_b · u2."""
     p0 = Kc[0, 3]
     p1 = Kc[1, 3]
     u10 = Kc[0, 0] * x[0] + Kc[0, 1] * x[1]
     u11 = Kc[1, 0] * x[0] + Kc[1, 1] * x[1]
     u20 = -Kc[0, 0] * x[1] + Kc[0, 1] * x[0]
     u21 = -Kc[1, 0] * x[1] + Kc[1, 1] * x[0]
+    return p0, p1, u10, u11, u20, u21
+
+
+@njit(cache=True)
+def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
+    """The planar 2R Rz(v_a) · Kc · Rz(v_b) · x = y in the xy plane (Kc maps z to ±z): rows (v_a, v_b, cross) into
+    out (2, 3), cross = (link 1 × link 2) · z, the elbow's side; returns (count, flags). x, y (3,) points; only their
+    xy parts enter."""
+    p0, p1, u10, u11, u20, u21 = _plane(Kc, x)
     A = 2.0 * (p0 * u10 + p1 * u11)
     B = 2.0 * (p0 * u20 + p1 * u21)
     C = y[0] * y[0] + y[1] * y[1] - p0 * p0 - p1 * p1 - x[0] * x[0] - x[1] * x[1]
@@ -143,14 +150,23 @@ def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
         return 0, flags  # k = -1 needs zero-length links, which detection rules out
     ay = math.atan2(y[1], y[0])
     for j in range(k):
-        c = math.cos(r2[j])
-        s = math.sin(r2[j])
-        g0 = p0 + c * u10 + s * u20
-        g1 = p1 + c * u11 + s * u21
+        g0, g1, cross = _elbow(Kc, x, r2[j])
         out[j, 0] = ay - math.atan2(g1, g0)
         out[j, 1] = r2[j]
-        out[j, 2] = p0 * (g1 - p1) - p1 * (g0 - p0)
+        out[j, 2] = cross
     return k, flags
+
+
+@njit(cache=True)
+def _elbow(Kc, x, v_b):  # pragma: no cover - compiled
+    """(g0, g1, cross) of the planar 2R of _planar at its second joint's value v_b: g the xy of Kc · Rz(v_b) · x,
+    cross = (link 1 × link 2) · z, the elbow's side (the configuration's sign)."""
+    p0, p1, u10, u11, u20, u21 = _plane(Kc, x)
+    c = math.cos(v_b)
+    s = math.sin(v_b)
+    g0 = p0 + c * u10 + s * u20
+    g1 = p1 + c * u11 + s * u21
+    return g0, g1, p0 * (g1 - p1) - p1 * (g0 - p0)
 
 
 @njit(cache=True)
@@ -159,17 +175,8 @@ def _wrist(Q, K45, K56, v4_ref, r2, out):  # pragma: no cover - compiled
     bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend; returns (count, flags). Paden–Kahan
     subproblem 2 for axis 6's direction, then v6 (Murray, Li & Sastry, A Mathematical Introduction to Robotic
     Manipulation, 1994, sec. 3.3)."""
-    u0 = K45[0, 2]
-    u1 = K45[1, 2]
-    u2 = K45[2, 2]
-    m0 = K45[0, 0] * K56[0, 2] + K45[0, 1] * K56[1, 2] + K45[0, 2] * K56[2, 2]
-    m1 = K45[1, 0] * K56[0, 2] + K45[1, 1] * K56[1, 2] + K45[1, 2] * K56[2, 2]
-    m2 = K45[2, 0] * K56[0, 2] + K45[2, 1] * K56[1, 2] + K45[2, 2] * K56[2, 2]
-    um = u0 * m0 + u1 * m1 + u2 * m2
-    # u × m
-    x0 = u1 * m2 - u2 * m1
-    x1 = u2 * m0 - u0 * m2
-    x2 = u0 * m1 - u1 * m0
+    u0, u1, u2, m0, m1, m2, um = _axes(K45, K56)
+    x2 = u0 * m1 - u1 * m0  # (u × m) · z; its x and y enter h (_bend)
     g0 = Q[0, 2]
     g1 = Q[1, 2]
     g2 = Q[2, 2]
@@ -182,10 +189,7 @@ def _wrist(Q, K45, K56, v4_ref, r2, out):  # pragma: no cover - compiled
     Z = np.zeros((4, 4))
     for j in range(k):
         v5 = r2[j]
-        c = math.cos(v5)
-        s = math.sin(v5)
-        h0 = um * u0 + c * (m0 - um * u0) + s * x0
-        h1 = um * u1 + c * (m1 - um * u1) + s * x1
+        h0, h1, bend = _bend(K45, K56, v5)
         if gxy <= 1e-12:
             v4 = v4_ref
             flags |= FLAG_WRIST
@@ -206,8 +210,36 @@ def _wrist(Q, K45, K56, v4_ref, r2, out):  # pragma: no cover - compiled
         out[j, 0] = v4
         out[j, 1] = v5
         out[j, 2] = math.atan2(n10, n00)
-        out[j, 3] = u1 * h0 - u0 * h1
+        out[j, 3] = bend
     return k, flags
+
+
+@njit(cache=True)
+def _axes(K45, K56):  # pragma: no cover - compiled
+    """(u (3), m (3), u · m) of the wrist of _wrist: u = axis 5 in joint 4's moving frame (K45's z), m = axis 6 at
+    v5 = 0 (K45 · K56's z)."""
+    u0 = K45[0, 2]
+    u1 = K45[1, 2]
+    u2 = K45[2, 2]
+    m0 = K45[0, 0] * K56[0, 2] + K45[0, 1] * K56[1, 2] + K45[0, 2] * K56[2, 2]
+    m1 = K45[1, 0] * K56[0, 2] + K45[1, 1] * K56[1, 2] + K45[1, 2] * K56[2, 2]
+    m2 = K45[2, 0] * K56[0, 2] + K45[2, 1] * K56[1, 2] + K45[2, 2] * K56[2, 2]
+    um = u0 * m0 + u1 * m1 + u2 * m2
+    return u0, u1, u2, m0, m1, m2, um
+
+
+@njit(cache=True)
+def _bend(K45, K56, v5):  # pragma: no cover - compiled
+    """(h0, h1, bend) of the wrist of _wrist at v5: h the xy of axis 6's direction in joint 4's moving frame,
+    bend = (axis 4 × axis 6) · axis 5 (its sign: the wrist's configuration)."""
+    u0, u1, u2, m0, m1, m2, um = _axes(K45, K56)
+    x0 = u1 * m2 - u2 * m1
+    x1 = u2 * m0 - u0 * m2
+    c = math.cos(v5)
+    s = math.sin(v5)
+    h0 = um * u0 + c * (m0 - um * u0) + s * x0
+    h1 = um * u1 + c * (m1 - um * u1) + s * x1
+    return h0, h1, u1 * h0 - u0 * h1
 
 
 @njit(cache=True)
@@ -223,26 +255,42 @@ def _wrist_target(F, Tt, E, Q):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _centres(G, vec, Tt, w1, x):  # pragma: no cover - compiled
+    """w1 (3,) <- the wrist centre of target Tt in joint 1's frame before its motion; x (3,) <- the wrist centre in
+    joint 3's moving frame (a constant of the arm): _spherical's points."""
+    y6 = np.empty(3)
+    _inv_apply(G[6], vec[3:6], y6)  # the wrist centre in the tool frame
+    W = np.empty(3)
+    for r in range(3):
+        W[r] = Tt[r, 0] * y6[0] + Tt[r, 1] * y6[1] + Tt[r, 2] * y6[2] + Tt[r, 3]
+    _inv_apply(G[0], W, w1)
+    w4 = vec[0:3]
+    for r in range(3):
+        x[r] = G[3, r, 0] * w4[0] + G[3, r, 1] * w4[1] + G[3, r, 2] * w4[2] + G[3, r, 3]
+
+
+@njit(cache=True)
+def _shoulder(vec, w1, v1):  # pragma: no cover - compiled
+    """(z0, z1, front): the xy of the wrist centre in joint 1's moving frame at v1, and whether it lies in front."""
+    c = math.cos(v1)
+    s = math.sin(v1)
+    z0 = c * w1[0] + s * w1[1]
+    z1 = -s * w1[0] + c * w1[1]
+    return z0, z1, vec[7] * z0 + vec[8] * z1 >= 0.0
+
+
+@njit(cache=True)
 def _spherical(G, vec, add, Tt, qref, V, code):  # pragma: no cover - compiled
     """All (v1 … v6) of a spherical-wrist arm into V (MAX_ROOTS, 6) and their configurations into code (MAX_ROOTS,)
     (CODE_*: see ik_geometry.Config for the signs); returns (count, flags). vec[6] = σ, vec[7:9] the front direction
     (xy in joint 1's moving frame)."""
     flags = 0
     E = G[6]
-    w6 = vec[3:6]
-    y6 = np.empty(3)
-    _inv_apply(E, w6, y6)  # the wrist centre in the tool frame
-    W = np.empty(3)
-    for r in range(3):
-        W[r] = Tt[r, 0] * y6[0] + Tt[r, 1] * y6[1] + Tt[r, 2] * y6[2] + Tt[r, 3]
     w1 = np.empty(3)
-    _inv_apply(G[0], W, w1)  # in joint 1's frame before its motion
+    x = np.empty(3)
+    _centres(G, vec, Tt, w1, x)
     K12 = G[1]
     K23 = G[2]
-    x = np.empty(3)
-    w4 = vec[0:3]
-    for r in range(3):
-        x[r] = G[3, r, 0] * w4[0] + G[3, r, 1] * w4[1] + G[3, r, 2] * w4[2] + G[3, r, 3]
     # axes 2 ∥ 3: W's coordinate along axis 2 is fixed, k = z of K23 · Rz(v3) · x
     kz = K23[2, 2] * x[2] + K23[2, 3]
     n0 = K12[0, 2]
@@ -271,13 +319,9 @@ def _spherical(G, vec, add, Tt, qref, V, code):  # pragma: no cover - compiled
     Q = np.empty((3, 3))
     for i1 in range(max(k1, 0)):
         v1 = v1s[i1]
-        c = math.cos(v1)
-        s = math.sin(v1)
-        z[0] = c * w1[0] + s * w1[1]
-        z[1] = -s * w1[0] + c * w1[1]
+        z[0], z[1], shoulder = _shoulder(vec, w1, v1)
         z[2] = w1[2]
         _inv_apply(K12, z, y)  # W in joint 2's frame before its motion
-        shoulder = vec[7] * z[0] + vec[8] * z[1] >= 0.0
         k2, f = _planar(K23, x, y, r2, pair)
         flags |= f
         for i2 in range(k2):
@@ -474,6 +518,8 @@ def solve_all(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out
     T = np.empty((3, 4))
     e = np.empty(6)
     q = np.empty(n)
+    W = np.empty((path.shape[0] + 1, 3, 4))
+    qv = np.zeros(path.shape[0] + 1)
     for i in range(count):
         for a in range(n):
             qa = V[i, a] - add[a]
@@ -482,13 +528,39 @@ def solve_all(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out
         pe = 0.0
         re = 0.0
         if verify:
-            _fk_into(P, path, BT, q, T)
+            fk_resume(P, path, BT, q, W, qv, T)  # the two wrist solutions of an arm pose share joints 1-3
             _log_err(Tt, T, e)
             pe, re, _ = _norms(e, w)
         out[i, n] = pe
         out[i, n + 1] = re
         out[i, n + 2] = code[i]
     return count, flags
+
+
+@njit(cache=True)
+def code_of(kind, G, idx, vec, add, Tt, q):  # pragma: no cover - compiled
+    """The configuration code (CODE_* bits) of q (n,) [rad | m], a q that meets target Tt (4, 4): the sign tests
+    solve_all makes for the root that is q, on the same quantities (_shoulder, _elbow, _bend) at q's own joint
+    values, without solving. Equal to the code of q's root wherever no tested sign is within rounding of 0 (a
+    singular pose, where the configuration is not defined)."""
+    if kind == SPHERICAL:
+        w1 = np.empty(3)
+        x = np.empty(3)
+        _centres(G, vec, Tt, w1, x)
+        shoulder = _shoulder(vec, w1, q[0] + add[0])[2]
+        elbow = (_elbow(G[2], x, q[2] + add[2])[2] * vec[6] >= 0.0) == shoulder
+        bend = _bend(G[4], G[5], q[4] + add[4])[2]
+        code = (CODE_SHOULDER if shoulder else 0) + (CODE_ELBOW if elbow else 0)
+        code += CODE_WRIST if bend * vec[9] >= 0.0 else 0
+        return code + (CODE_BEND if bend >= 0.0 else 0)
+    if kind == PARALLEL:
+        x = np.empty(3)
+        for r in range(3):
+            x[r] = G[2, r, 3]
+        return CODE_WRIST if _elbow(G[1], x, q[idx[1]] + add[idx[1]])[2] * vec[6] >= 0.0 else 0
+    if add.shape[0] == 6:  # a Cartesian arm's 3-axis wrist
+        return CODE_WRIST if _bend(G[4], G[5], q[4] + add[4])[2] * vec[9] >= 0.0 else 0
+    return 0
 
 
 @njit(cache=True, nogil=True)

@@ -28,11 +28,11 @@ import numpy as np
 from . import _ik_analytic_kernels as K
 from ._ik_kernels import NI, NS, _finite_target, _log_err, _norms, _solve_core
 from ._jit import njit
-from ._kernels import _fk_into
+from ._kernels import fk_resume
 
 NF = 2 * (NS + 6) + 10  # F's fixed head: S, S_polish, vec
 NH = 9  # Ix's fixed head: n, kind, m, j, k, idx
-CODES = 16  # configuration codes (K.CODE_* bits); allowed[CODES] stands for "no root to name q0 by"
+CODES = 16  # configuration codes (K.CODE_* bits)
 NOT_FOUND = 3  # _nearest's return code when no candidate verified (ik.py then says why); 1, 2: _ik_kernels.BAD_*
 ALL = 0  # closed_form's modes: every solution (_all)
 NEAREST = 1  # the solution nearest q (_nearest), cold: q is only the reference
@@ -71,9 +71,11 @@ def _unpack(F, Ix):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _residual(P, path, BT, Tt, w, q, T, e):  # pragma: no cover - compiled
-    """(position error [m], rotation error [rad]) of fk(q) towards Tt over the rows of w; T (3, 4), e (6,) scratch."""
-    _fk_into(P, path, BT, q, T)
+def _residual(P, path, BT, Tt, w, q, W, qv, T, e):  # pragma: no cover - compiled
+    """(position error [m], rotation error [rad]) of fk(q) towards Tt over the rows of w; T (3, 4), e (6,) scratch,
+    W, qv the frames of the previous call (_kernels.fk_resume: the links q shares with it are not evaluated again,
+    and the result has the same bits as a whole fk)."""
+    fk_resume(P, path, BT, q, W, qv, T)
     _log_err(Tt, T, e)
     pe, re, _ = _norms(e, w)
     return pe, re
@@ -151,7 +153,7 @@ def _limit_break(q, L, out):  # pragma: no cover - compiled
 @njit(cache=True, nogil=True)
 def closed_form(F, Ix, allowed, Tt, q, mode, out):  # pragma: no cover - compiled
     """mode ALL: _all(F, Ix, Tt, q, out), returns its (k_in, k_out, flags); NEAREST / NEAREST_WARM:
-    _nearest(F, Ix, allowed, Tt, q, mode == NEAREST_WARM, out[0]), returns (its status, 0, 0). allowed (CODES + 1,)
+    _nearest(F, Ix, allowed, Tt, q, mode == NEAREST_WARM, out[0]), returns (its status, 0, 0). allowed (CODES,)
     bool is only read by _nearest; out (rows, n + 7) for ALL, (1, n + 7) otherwise."""
     if mode == ALL:
         return _all(F, Ix, Tt, q, out)
@@ -178,7 +180,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     tol = S[0]
     w = S[NS : NS + 6]
     rows = np.empty((K.MAX_ROOTS, n + 3))
-    k, flags = K.solve_all(Ix[1], G, idx, vec, add, rev, P, path, BT, w, Tt, ref, True, rows)
+    k, flags = K.solve_all(Ix[1], G, idx, vec, add, rev, P, path, BT, w, Tt, ref, False, rows)  # verified below
     cap = out.shape[0] - K.MAX_ROOTS
     buf = np.empty((out.shape[0], n + 7))
     base = np.empty(n)
@@ -187,6 +189,8 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     q = np.empty(n)
     T = np.empty((3, 4))
     e = np.empty(6)
+    W = np.empty((path.shape[0] + 1, 3, 4))
+    qv = np.zeros(path.shape[0] + 1)
     polished = np.empty(n + NI)
     k_in = 0
     k_out = 0
@@ -194,6 +198,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
         root = rows[i]
         total = _turns(root[:n], L, base, cnt)
         if total == 0:
+            root[n], root[n + 1] = _residual(P, path, BT, Tt, w, root[:n], W, qv, T, e)
             if root[n] <= tol and root[n + 1] <= tol:
                 dup = False
                 for o in range(k_out):
@@ -207,14 +212,11 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
         for a in range(n):
             digit[a] = 0
         for _ in range(total):
-            moved = False
             for a in range(n):
                 q[a] = min(max(base[a] + _TWO_PI * digit[a], L[a, 0]), L[a, 1])
-                moved = moved or q[a] != root[a]
-            pe = root[n]
-            re = root[n + 1]
-            if moved:  # verified again where it moved: a 2π shift changes fk by rounding
-                pe, re = _residual(P, path, BT, Tt, w, q, T, e)
+            # each representative verified at its own q (a 2π shift changes fk by rounding); those of one root
+            # share their first joints, and the two wrist solutions of an arm pose their first three
+            pe, re = _residual(P, path, BT, Tt, w, q, W, qv, T, e)
             if not (pe <= tol and re <= tol):
                 _solve_core(P, path, BT, L, Tt, Sp, q, q, polished)
                 pe = polished[n]
@@ -265,12 +267,12 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
 @njit(cache=True)
 def _nearest(F, Ix, allowed, Tt, q0, warm, out):  # pragma: no cover - compiled
     """The verified closed-form solution of Tt (4, 4) [m] nearest q0 (n,) [rad | m] whose configuration code c has
-    allowed[c] (allowed (CODES + 1,) bool), into out (n + NI + 1+,): q, then _ik_kernels' INFO (position error [m],
-    rotation error [rad], iterations, restarts 0, success 1.0), then the code (-1: q0 itself, no root to name it by).
+    allowed[c] (allowed (CODES,) bool), into out (n + NI + 1+,): q, then _ik_kernels' INFO (position error [m],
+    rotation error [rad], iterations, restarts 0, success 1.0), then the configuration code.
 
     Candidates: each root moved by 2π to the representative inside the limits nearest q0, nearest first; each is
     verified by fk at tol and, above it, polished without restarts. With warm a q0 inside the limits that already
-    meets tol is the answer (named by its nearest root, allowed[CODES] when there is none). Returns 0 (solved),
+    meets tol is the answer, named by its own configuration (K.code_of), and nothing is solved. Returns 0 (solved),
     _ik_kernels.BAD_TARGET / BAD_Q0 (a non-finite entry: nothing solved) or NOT_FOUND.
     """
     bad = _finite_target(Tt, q0)
@@ -280,33 +282,22 @@ def _nearest(F, Ix, allowed, Tt, q0, warm, out):  # pragma: no cover - compiled
     n = add.shape[0]
     tol = S[0]
     w = S[NS : NS + 6]
-    rows = np.zeros((K.MAX_ROOTS, n + 3))  # zeros: nearest_inside reads every row (a slice would be another type)
     qref = np.empty(n)
     for a in range(n):
         qref[a] = q0[a]
-    k, _ = K.solve_all(Ix[1], G, idx, vec, add, rev, P, path, BT, w, Tt, qref, False, rows)  # verified below
     T = np.empty((3, 4))
     e = np.empty(6)
+    W = np.empty((path.shape[0] + 1, 3, 4))
+    qv = np.zeros(path.shape[0] + 1)
     if warm:
-        pe, re = _residual(P, path, BT, Tt, w, qref, T, e)
+        pe, re = _residual(P, path, BT, Tt, w, qref, W, qv, T, e)
         inside = True
         for a in range(n):
             if L[a, 2] != 2.0 and not (L[a, 0] <= qref[a] <= L[a, 1]):
                 inside = False
         if pe <= tol and re <= tol and inside:
-            code = -1
-            best = np.inf
-            for i in range(k):
-                m = 0.0
-                for a in range(n):
-                    d = rows[i, a] - qref[a]
-                    if rev[a]:
-                        d = (d + math.pi) % _TWO_PI - math.pi
-                    m = max(m, abs(d))
-                if m < best:
-                    best = m
-                    code = int(rows[i, n + 2])
-            if allowed[CODES if code < 0 else code]:
+            code = K.code_of(Ix[1], G, idx, vec, add, Tt, qref)  # q0's own configuration, nothing solved
+            if allowed[code]:
                 for a in range(n):
                     out[a] = qref[a]
                 out[n] = pe
@@ -316,6 +307,8 @@ def _nearest(F, Ix, allowed, Tt, q0, warm, out):  # pragma: no cover - compiled
                 out[n + 4] = 1.0
                 out[n + NI] = code
                 return 0
+    rows = np.zeros((K.MAX_ROOTS, n + 3))  # zeros: nearest_inside reads every row (a slice would be another type)
+    k, _ = K.solve_all(Ix[1], G, idx, vec, add, rev, P, path, BT, w, Tt, qref, False, rows)  # verified below
     Q = np.empty((K.MAX_ROOTS, n))
     ok = np.empty(K.MAX_ROOTS, dtype=np.bool_)
     K.nearest_inside(rows, L, qref, Q, ok)
@@ -330,7 +323,7 @@ def _nearest(F, Ix, allowed, Tt, q0, warm, out):  # pragma: no cover - compiled
     for i in order:
         if d[i] == np.inf:
             break
-        pe, re = _residual(P, path, BT, Tt, w, Q[i], T, e)
+        pe, re = _residual(P, path, BT, Tt, w, Q[i], W, qv, T, e)
         if pe <= tol and re <= tol:
             for a in range(n):
                 out[a] = Q[i, a]

@@ -54,7 +54,7 @@ class SolutionRows(Sequence[Solution]):
         self._n = n
         self._names = names
         self._robot = robot  # given: the rows break a limit, named in Solution.limit
-        self._built: list[Solution | None] = [None] * len(rows)
+        self._built: list[Solution | None] | None = None  # made on the first [i]: most callers read .q, or one
 
     @property
     def q(self) -> Array:
@@ -62,7 +62,7 @@ class SolutionRows(Sequence[Solution]):
         return self._rows[:, : self._n]
 
     def __len__(self) -> int:
-        return len(self._built)
+        return len(self._rows)
 
     @overload
     def __getitem__(self, i: int) -> Solution: ...
@@ -71,12 +71,15 @@ class SolutionRows(Sequence[Solution]):
     def __getitem__(self, i: int | slice) -> Solution | tuple[Solution, ...]:
         if isinstance(i, slice):
             return tuple(self[j] for j in range(*i.indices(len(self))))
-        s = self._built[i]  # raises the IndexError that ends iteration
+        built = self._built
+        if built is None:
+            built = self._built = [None] * len(self._rows)
+        s = built[i]  # raises the IndexError that ends iteration
         if s is None:
             n = self._n
             pe, re, code, _, j, x, bound = self._rows[i, n:].tolist()
             why = "" if self._robot is None else limit_text(self._robot, int(j), x, bound)
-            s = self._built[i] = Solution(self._rows[i, :n], self._names[int(code)], pe, re, why)
+            s = built[i] = Solution(self._rows[i, :n], self._names[int(code)], pe, re, why)
         return s
 
 
@@ -188,20 +191,20 @@ def code_label(robot: Robot, code: float) -> str:
 
 @lru_cache(maxsize=256)
 def labels(robot: Robot) -> tuple[str, ...]:
-    """The label of each kernel configuration code 0 … CODES-1, then '' (index CODES: a q no root names)."""
+    """The label of each kernel configuration code 0 … CODES-1."""
     p = _pack(robot)
     if p is None or (p.kind == K.CARTESIAN and robot.n != 6):
-        return ("",) * (C.CODES + 1)
+        return ("",) * C.CODES
     if p.kind == K.PARALLEL:
-        return (*("righty" if c & K.CODE_WRIST else "lefty" for c in range(C.CODES)), "")
+        return tuple("righty" if c & K.CODE_WRIST else "lefty" for c in range(C.CODES))
     if p.kind == K.CARTESIAN:
-        return (*("no flip" if c & K.CODE_WRIST else "flip" for c in range(C.CODES)), "")
-    return (*(_config(c).label for c in range(C.CODES)), "")
+        return tuple("no flip" if c & K.CODE_WRIST else "flip" for c in range(C.CODES))
+    return tuple(_config(c).label for c in range(C.CODES))
 
 
 @lru_cache(maxsize=1024)
 def allowed(robot: Robot, config: str | None) -> NDArray[np.bool_]:
-    """(CODES + 1,) bool: the codes whose label is config (None: every code), the kernels' `allowed` (read-only)."""
+    """(CODES,) bool: the codes whose label is config (None: every code), the kernels' `allowed` (read-only)."""
     a = np.array([config is None or s == config for s in labels(robot)], dtype=np.bool_)
     a.flags.writeable = False
     return a
@@ -305,11 +308,14 @@ _FLAG_TEXT = (
     (K.FLAG_WRIST, "wrist", "wrist singular (axis 6 along axis 4): q4 taken from the reference, q4 + q6 fixed"),
     (K.FLAG_ELBOW, "elbow", "elbow singular (the arm stretched or folded): one elbow solution"),
 )
+_SINGULAR = K.FLAG_SHOULDER | K.FLAG_WRIST | K.FLAG_ELBOW
 
 
 @lru_cache(maxsize=64)
 def flag_warnings(flags: int) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(kinds ('shoulder', 'wrist', 'elbow'), their warnings) of the singular poses in the kernel's flags."""
+    if not flags & _SINGULAR:  # the usual case, at once
+        return (), ()
     met = [(kind, text) for bit, kind, text in _FLAG_TEXT if flags & bit]
     return tuple(k for k, _ in met), tuple(t for _, t in met)
 

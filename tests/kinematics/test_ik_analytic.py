@@ -122,9 +122,12 @@ def test_the_q_a_target_came_from_is_among_its_solutions(name: str, tmp_path: Pa
         # nearest the reference first
         d = [float(np.linalg.norm(s.q)) for s in sols]
         assert d == sorted(d)
-        # ik answers with the solution nearest q0 (here q itself)
+        # ik answers with the solution nearest q0 (here q itself, which meets the target: it is named by its own
+        # configuration, nothing solved; the label must be that of q's root among the solutions)
         res = ik(r, T, q0=q)
         assert res.success and res.method == "closed form"
+        assert res.iterations == 0 and np.array_equal(res.q, q)
+        assert res.config == min(sols, key=lambda s: float(np.max(np.abs(s.q - q)))).config
 
 
 def test_labels_match_q_on_the_puma() -> None:
