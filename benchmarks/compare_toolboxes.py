@@ -400,7 +400,7 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
             times_p[k] = time.perf_counter() - t0
             qs_p[k] = res.q
         ok_p = verified(robot, qs_p, T_targets)
-        row_ok: dict[str, Any] = {"pendant": f"{100 * ok_p.mean():.1f}%"}
+        row_ok: dict[str, Any] = {"pendant": f"{100 * ok_p.mean():.2f}%"}
         stats_p = per_solve_ms(times_p)
         tb = []
         for _ in range(R):
@@ -431,7 +431,7 @@ def bench_robot(name: str, args: argparse.Namespace, disagreements: list[str]) -
                 qs_r[k] = sol.q
                 claimed[k] = sol.success
             ok_r = verified(robot, qs_r, T_targets)
-            row_ok["ets"] = f"{100 * ok_r.mean():.1f}%" + (
+            row_ok["ets"] = f"{100 * ok_r.mean():.2f}%" + (
                 f" ({100 * claimed.mean():.0f}% cl.)" if (claimed != ok_r).any() else ""
             )
             stats_r = per_solve_ms(times_r)

@@ -12,7 +12,8 @@ because a warm numba call costs ~0.4 µs per array argument on the 2-core test m
 with 3 arguments, 7.9 µs with 17):
     F (float64): S (NS + 6) | S_polish (NS + 6) | vec (10) | add (n) | L (n, 4) | G (m, 4, 4) | P (j, 28) | BT (2, 4, 4)
     Ix (int64):  n, kind, m, j, k | idx (4) | rev (n; 1 for a revolute coordinate) | path (k)
-S and L are _ik_kernels' (S_polish: S without restarts), kind … rev _ik_analytic_kernels', P, path, BT fk.packed's.
+S and L are _ik_kernels' (S: the head of its S, without the start table; S_polish: S without restarts), kind … rev
+_ik_analytic_kernels', P, path, BT fk.packed's.
 
 One kernel with a mode, not one per task: each compiled kernel links in (and optimises again) the code of solve_all
 and of the numerical solver it calls, so a second kernel cost as much compile time again (benchmarks/bench_compile.py,

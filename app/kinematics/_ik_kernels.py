@@ -8,9 +8,14 @@ Per coordinate limits `L` (n, 4):
     L[j, 2]            mode: 0 clamp into [lo, hi], 1 wrap by 2π into [lo, hi] (a revolute joint whose range covers a
                        full turn), 2 free (continuous, no limits)
     L[j, 3]            1.0 for a revolute coordinate (the only ones a 2π representative is chosen for)
-Solve parameters `S` (NS + 6,): S[0:NS] = tol, max_iter, restarts, seed, then the six mask weights; the start q (n,)
-of the first attempt and the reference q (n,) that revolute results are moved nearest to (modulo 2π) are separate
-arguments, so S is built once per robot, mask and settings (ik.py caches it) and never copied.
+Solve parameters `S` (NS + 6 + NT + K·(n + 12),): S[0:NS] = tol, max_iter, restarts, seed, then the six mask
+weights, then the start table: K, cold (1.0: the first attempt starts from the table entry whose pose is nearest the
+target instead of from q_start), the K starts (K·n, row-major) and their tool poses (K·12, each the top 3 × 4 of fk).
+Restarts take the table's starts in order (skipping the one a cold solve began with), after the first
+_TABLE_FIRST alternately with random ones, then random ones. A plain
+S (NS + 6,) has no table (the closed form's polish). The start q (n,) of the first attempt and the reference q (n,)
+that revolute results are moved nearest to (modulo 2π) are separate arguments, so S is built once per robot, mask
+and settings (ik.py caches it) and never copied.
 Output `out` (n + NI,): the solution q (n,) then INFO: position error [m], rotation error [rad], iterations (all
 attempts), restarts used, success (1.0 / 0.0).
 """
@@ -26,16 +31,20 @@ from ._kernels import _fk_into, _jacobian_into
 
 NS = 4  # scalar parameters at the front of S
 NI = 5  # info entries after q in out
+NT = 2  # the start table's header in S: K, cold
 BAD_TARGET = 1  # solve's return codes
 BAD_Q0 = 2
 
 # Dimensionless LM damping μ: the damping added to JᵀWJ is μ · mean(diag JᵀWJ).
-_MU0 = 1e-2  # first step of an attempt: close to Gauss–Newton, but safe at a singular start
+_MU0 = 5e-2  # first step of an attempt: close to Gauss–Newton, but safe at a singular start
 _MU_MIN = 1e-10  # floor: quadratic-like finish near the solution, still positive definite for redundant arms
 _MU_MAX = 1e8  # above this the attempt is stuck (every step made the error worse)
 _MU_DOWN = 0.2  # after an accepted step
 _MU_UP = 5.0  # after a rejected step
-_STALL_WINDOW = 8  # iterations; an attempt that does not halve its cost within a window is abandoned
+_STALL_WINDOW = 5  # iterations; an attempt that does not cut its cost to _STALL_DROP within a window is abandoned
+_STALL_DROP = 0.7
+_TABLE_FIRST = 4  # restarts that take the start table's entries before they alternate with random starts
+_STEP_MAX = 1.0  # largest joint step of an iteration [rad | m]: a longer one is scaled down (the same direction)
 _TWO_PI = 2.0 * math.pi
 _H_PROBE = 0.1  # finite-difference step of the geodesic acceleration, in units of the LM step
 _FAST = 0.25  # an accepted step that cut the cost below this fraction counts as fast progress
@@ -294,10 +303,14 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res):  # pr
                 nv += dq[j] * dq[j]
             # far from the solution the correction is often large; then the plain LM step is taken
             half = 0.5 if 4.0 * na <= _ALPHA * _ALPHA * nv else 0.0  # 2|a| <= α|v|
+        # Far from the solution a Gauss–Newton step can swing a joint by radians into another basin of the error;
+        # capping the largest joint step keeps the attempt near its start (fewer stalls at limits, measured).
+        big = 0.0
         for j in range(n):
-            qn[j] = q[j] + dq[j]
-            if half > 0.0:
-                qn[j] += half * acc[j]
+            big = max(big, abs(dq[j] + half * acc[j]))
+        scale = _STEP_MAX / big if big > _STEP_MAX else 1.0
+        for j in range(n):
+            qn[j] = q[j] + scale * (dq[j] + half * acc[j])
         _project(qn, L)
         _jacobian_into(P, path, BT, qn, T, axes, orig, Jn)
         _log_err(Tt, T, en)
@@ -319,7 +332,7 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res):  # pr
             if mu > _MU_MAX:
                 return it, False  # a local minimum (or a tol below what float64 can reach)
         if it - window_it >= _STALL_WINDOW:
-            if cost > 0.5 * window_cost:
+            if cost > _STALL_DROP * window_cost:
                 return it, False  # crawling: a restart is cheaper
             window_cost = cost
             window_it = it
@@ -365,22 +378,48 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     Wm = _scratch(n, k)
     fixed = np.zeros(n, dtype=np.bool_)
     res = np.empty(3)
-    for j in range(n):
-        q[j] = q_start[j]
+    K = int(S[NS + 6]) if S.shape[0] > NS + 6 else 0
+    at = NS + 6 + NT
+    starts = S[at : at + K * n].reshape((K, n))
+    poses = S[at + K * n : at + K * (n + 12)].reshape((K, 3, 4))
+    first = -1  # the table entry a cold solve starts from
+    if K > 0 and S[NS + 7] > 0.5:
+        e = Wv[5, :6]
+        low = np.inf
+        for k in range(K):
+            _log_err(Tt, poses[k], e)
+            c = _norms(e, w)[2]
+            if c < low:
+                low = c
+                first = k
+        for j in range(n):
+            q[j] = starts[first, j]
+    else:
+        for j in range(n):
+            q[j] = q_start[j]
     _project(q, L)
     best_cost = np.inf
     total = 0
     used = 0
     ok = False
+    nxt = 0  # the next table entry a restart takes
     for attempt in range(restarts + 1):
         if attempt > 0:
             used = attempt
-            for j in range(n):
-                lo = L[j, 0]
-                hi = L[j, 1]
-                if not (math.isfinite(lo) and math.isfinite(hi)):
-                    lo, hi = -math.pi, math.pi
-                q[j] = lo + (hi - lo) * _rand(state)
+            if nxt == first:
+                nxt += 1
+            # the table first, then alternately with uniform random starts: a target near the limits may need one
+            if nxt < K and (attempt <= _TABLE_FIRST or attempt % 2 == 1):
+                for j in range(n):
+                    q[j] = starts[nxt, j]
+                nxt += 1
+            else:
+                for j in range(n):
+                    lo = L[j, 0]
+                    hi = L[j, 1]
+                    if not (math.isfinite(lo) and math.isfinite(hi)):
+                        lo, hi = -math.pi, math.pi
+                    q[j] = lo + (hi - lo) * _rand(state)
         iters, ok = _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res)
         total += iters
         if ok or res[2] < best_cost:

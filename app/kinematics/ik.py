@@ -7,8 +7,11 @@ cost, larger after one that did not (Levenberg 1944, Marquardt 1963; Nocedal & W
 sec. 10.3), so the finish is close to Gauss–Newton and quadratic. Joint limits act during the iteration: a coordinate
 at a limit whose step points outwards is held and the step solved again, every step is projected into the limits
 (revolute joints whose range covers a full turn wrap by 2π, prismatic joints never wrap, continuous joints are free).
-A start that stalls is followed by random restarts inside the limits from a seeded generator (splitmix64 in the
-kernel, so a batch needs no per-target numpy state; the same seed gives the same result).
+A cold solve starts from the entry of a fixed per-robot table of starts (home and 31 configurations drawn once from the
+middle half of each joint's range, _start_table) whose pose is nearest the target; a start that stalls is followed
+by restarts from the table's other entries, then by random ones inside the limits from a seeded generator
+(splitmix64 in the kernel, so a batch needs no per-target numpy state; the same seed gives the same result). A warm
+solve starts from q0 and restarts the same way.
 
 Success is claimed only after verification: fk is recomputed at the returned q, and the position error (norm of the
 masked x y z components) and the rotation error (norm of the masked rx ry rz components) are both <= tol, with every
@@ -38,10 +41,11 @@ from . import _ik_closed_kernels, _ik_kernels, ik_analytic
 from ._jit import kernel_array
 from ._threads import run_chunks
 from .chain import Array, Robot
-from .fk import packed
+from .fk import fk, packed
 from .ik_analytic import IKSolutions, Solution, SolutionRows
 from .ik_geometry import reach_bound
 from .jacobian import jacobian_and_pose
+from .mask import sampling_range
 from .transforms import rotation_log
 
 DEFAULT_MAX_ITER = 100  # iterations per attempt
@@ -56,7 +60,8 @@ class IKResult:
     success: the verified residual is within tol and every joint within its limits.
     position_error [m], rotation_error [rad]: the verified residual at q over the masked rows.
     iterations: LM iterations over all attempts (0 when q0 already met the target or the closed form answered).
-    restarts_used: random restarts. reason: a short sentence when success is False, '' otherwise.
+    restarts_used: restarts (start-table entries, then random starts). reason: a short sentence when success is False,
+    '' otherwise.
     config: the configuration of q on a closed-form geometry ('righty, elbow up, no flip'; see ik_geometry.Config),
     '' where the geometry has none. method: 'closed form' or 'numerical'.
     """
@@ -164,7 +169,8 @@ class _Plan(NamedTuple):
     L: Array
     cold: Array  # the cold start q (n,)
     w: Array  # the mask weights (6,)
-    S: Array  # the kernels' parameters (NS + 6,); never written by them
+    S: Array  # the kernels' parameters with the start table (see _ik_kernels); never written by them
+    S_cold: Array  # S for a cold solve (the first attempt from the table entry nearest the target)
     S_polish: Array  # S without restarts: a polish from a closed-form root
     S_measure: Array  # S without iterations: the verified residual at the start
     closed: bool  # the robot has a closed form for this mask (ik_analytic.applies)
@@ -200,20 +206,45 @@ def _make_plan(
         raise ValueError(f"tol must be > 0, got {tol}")
     if max_iter < 0 or restarts < 0:
         raise ValueError(f"max_iter and restarts must be >= 0, got {max_iter}, {restarts}")
-    S = np.empty(_ik_kernels.NS + 6)
+    head = np.empty(_ik_kernels.NS + 6)
     # the seed enters splitmix64 as its 64-bit state; keep it a non-negative integer below 2^53 (exact in float64)
-    S[0:4] = (tol, max_iter, restarts, int(seed) % (1 << 53))
-    S[4:10] = w
+    head[0:4] = (tol, max_iter, restarts, int(seed) % (1 << 53))
+    head[4:10] = w
     L, cold = _limits(robot)
     P, path, BT = packed(robot)
-    S_polish = S.copy()
+    table = _start_table(robot)
+    S = np.concatenate([head, [len(table) // (robot.n + 12), 0.0], table])
+    S_cold = S.copy()
+    S_cold[_ik_kernels.NS + 7] = 1.0
+    S_polish = head.copy()  # no restarts: no table
     S_polish[2] = 0.0
     S_measure = S_polish.copy()
     S_measure[1] = 0.0
     closed = ik_analytic.applies(robot, w)
-    F, Ix, rows = ik_analytic.kernel_pack(robot, S, S_polish, L) if closed else (np.empty(0), np.empty(0, np.int64), 0)
+    none = (np.empty(0), np.empty(0, np.int64), 0)
+    F, Ix, rows = ik_analytic.kernel_pack(robot, head, S_polish, L) if closed else none
     every, labels = ik_analytic.allowed(robot, None), ik_analytic.labels(robot)
-    return _Plan(robot.n, P, path, BT, L, cold, w, S, S_polish, S_measure, closed, F, Ix, rows, every, labels)
+    return _Plan(robot.n, P, path, BT, L, cold, w, S, S_cold, S_polish, S_measure, closed, F, Ix, rows, every, labels)
+
+
+START_TABLE = 32  # entries of a robot's start table (home and 31 drawn ones)
+
+
+@lru_cache(maxsize=256)
+def _start_table(robot: Robot) -> Array:
+    """The robot's start table for the kernels, flat (K·(n + 12),): K starts [rad | m] (home moved into the limits,
+    then START_TABLE − 1 configurations drawn with a fixed seed from the middle half of each joint's range, ±π where
+    a limit is infinite), then their tool poses (the top 3 × 4 of fk each). A start far from the limits stalls less
+    often than a uniform random one (measured: 64% of LM attempts succeed from such starts on the Stanford arm against
+    46% from uniform ones), and the entry whose pose is nearest a target is a better first start than home alone."""
+    _, home = _limits(robot)
+    lim = sampling_range(robot.qlim)
+    mid = lim.mean(axis=1)
+    rng = np.random.default_rng(0)
+    Q = mid + 0.5 * (rng.uniform(lim[:, 0], lim[:, 1], size=(START_TABLE, robot.n)) - mid)
+    Q[0] = home
+    T = fk(robot, Q)
+    return np.concatenate([Q.ravel(), T[:, :3, :].ravel()])
 
 
 def _plan(robot: Robot, mask: ArrayLike | None, tol: float, max_iter: int, restarts: int, seed: int) -> _Plan:
@@ -255,10 +286,11 @@ def ik(
 
     T_target: (4, 4) world pose of the tool [m] -> IKResult; (N, 4, 4) -> BatchIKResult (see ik_batch).
     q0: (n,) start and reference [rad | m]: a warm start, and revolute results are returned nearest to it modulo 2π.
-        None is a cold start (from home, then random restarts), results nearest home.
+        None is a cold start (from the start-table entry nearest the target, module docstring), results nearest home.
     mask: six weights (world x y z rx ry rz); default robot.task_mask (the file's ik_mask or the derived rows).
     tol: bound on both the position error [m] and the rotation error [rad] of the verified result.
-    max_iter: LM iterations per attempt; restarts: random restarts inside the limits after a failed first attempt;
+    max_iter: LM iterations per attempt; restarts: restarts after a failed first attempt (the start table, then random
+    starts inside the limits);
     seed: the restarts' generator seed (the same inputs give the same result).
     config: a configuration label to ask for ('righty, elbow up, no flip'; IKResult.config, ik_solutions' labels);
         needs a closed-form geometry.
@@ -301,7 +333,7 @@ def ik(
                 return closed
     out = np.empty(n + _ik_kernels.NI)
     if not bad:
-        bad = _ik_kernels.solve(p.P, p.path, p.BT, p.L, T, p.S, qa, out)
+        bad = _ik_kernels.solve(p.P, p.path, p.BT, p.L, T, p.S_cold if q0 is None else p.S, qa, out)
     if bad:
         if bad == _ik_kernels.BAD_TARGET:
             raise ValueError("T_target has non-finite entries")
@@ -339,7 +371,7 @@ def ik_batch(
         Q = np.broadcast_to(Q, (N, n))
     starts = np.ascontiguousarray(np.concatenate([Q, Q], axis=1))
     out = np.empty((N, n + _ik_kernels.NI))
-    _run_batch(p, T, starts, out)
+    _run_batch(p, T, starts, out, p.S_cold if q0 is None else p.S)
     success = out[:, n + 4] > 0.5
     q = np.ascontiguousarray(out[:, :n])
     reasons = [""] * N
@@ -361,10 +393,10 @@ def ik_batch(
 _MIN_PER_THREAD = 32  # targets: below this many a thread, starting one is not worth it
 
 
-def _run_batch(p: _Plan, T: Array, starts: Array, out: Array) -> None:
-    """out[i] <- the solve of target T[i] from starts[i] (see _ik_kernels.solve_range), on numba's thread count with
-    a dynamic schedule (_threads.run_chunks)."""
-    args = (p.P, p.path, p.BT, p.L, T, p.S, starts, out)
+def _run_batch(p: _Plan, T: Array, starts: Array, out: Array, S: Array) -> None:
+    """out[i] <- the solve of target T[i] from starts[i] with parameters S (p.S or p.S_cold; see
+    _ik_kernels.solve_range), on numba's thread count with a dynamic schedule (_threads.run_chunks)."""
+    args = (p.P, p.path, p.BT, p.L, T, S, starts, out)
     run_chunks(lambda lo, hi: _ik_kernels.solve_range(*args, lo, hi), T.shape[0], _MIN_PER_THREAD, "pendant-ik-batch")
 
 
@@ -549,7 +581,7 @@ def _sampled(robot: Robot, T: Array, ref: Array, p: _Plan, starts: int, seed: in
     Q[0, :n] = ref
     Q[:, n:] = ref
     out = np.empty((k, n + _ik_kernels.NI))
-    _run_batch(p, np.ascontiguousarray(np.repeat(T[None], k, axis=0)), Q, out)
+    _run_batch(p, np.ascontiguousarray(np.repeat(T[None], k, axis=0)), Q, out, p.S)
     found = out[out[:, n + 4] > 0.5]
     order = np.argsort(np.linalg.norm(found[:, :n] - ref, axis=1), kind="stable")
     rows = [found[i] for i in order]

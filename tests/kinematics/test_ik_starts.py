@@ -1,0 +1,109 @@
+"""The numerical solver's cold start (issue #21, the restarts tail): the per-robot start table, the first attempt from
+its entry nearest the target, restarts from the table; behaviour only (iteration and restart counts, never times)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.kinematics import Robot, fk
+from app.kinematics.ik import START_TABLE, IKResult, _limits, _start_table, ik
+from app.robotfile import load_robot
+
+ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
+NUMERICAL_6 = ("stanford.yaml", "ur5.yaml")  # the 6-joint arms without a closed form
+TOL = 1e-9
+
+
+def robot(name: str) -> Robot:
+    r: Robot = load_robot(ROBOTS_DIR / name)
+    return r
+
+
+def table(r: Robot) -> tuple[np.ndarray, np.ndarray]:
+    flat = _start_table(r)
+    n = r.n
+    k = len(flat) // (n + 12)
+    return flat[: k * n].reshape(k, n), flat[k * n :].reshape(k, 3, 4)
+
+
+def random_targets(r: Robot, seed: int, k: int) -> np.ndarray:
+    lo = np.where(np.isfinite(r.qlim[:, 0]), r.qlim[:, 0], -math.pi)
+    hi = np.where(np.isfinite(r.qlim[:, 1]), r.qlim[:, 1], math.pi)
+    q = np.random.default_rng(seed).uniform(lo, hi, size=(k, r.n))
+    T: np.ndarray = fk(r, q)
+    return T
+
+
+@pytest.mark.parametrize("name", ["stanford.yaml", "ur5.yaml", "panda.yaml", "walker_leg.yaml", "puma560.yaml"])
+def test_start_table_is_home_then_starts_inside_the_limits(name: str) -> None:
+    r = robot(name)
+    Q, T = table(r)
+    assert Q.shape == (START_TABLE, r.n)
+    np.testing.assert_array_equal(Q[0], _limits(r)[1])  # home, moved into the limits
+    assert all(r.within_limits(q) for q in Q)
+    np.testing.assert_allclose(T, fk(r, Q)[:, :3, :], atol=1e-12)  # the poses are the starts' fk
+    np.testing.assert_array_equal(_start_table.__wrapped__(r), _start_table(r))  # a fixed seed: the same table
+    # drawn from the middle half of each range (home aside)
+    lo, hi = r.qlim[:, 0], r.qlim[:, 1]
+    finite = np.isfinite(lo) & np.isfinite(hi)
+    mid, half = (lo + hi) / 2, (hi - lo) / 2
+    assert np.all(np.abs(Q[1:, finite] - mid[finite]) <= 0.5 * half[finite] + 1e-12)
+
+
+@pytest.mark.parametrize("k", [0, 5, 17, START_TABLE - 1])
+def test_cold_solve_starts_from_the_table_entry_nearest_the_target(k: int) -> None:
+    # A target at the pose of entry k: that entry has zero error, so the cold solve answers with it at once.
+    r = robot("stanford.yaml")
+    Q, _ = table(r)
+    res = ik(r, fk(r, Q[k]))
+    assert isinstance(res, IKResult)
+    assert res.success and res.iterations == 0 and res.restarts_used == 0
+    np.testing.assert_array_equal(res.q, Q[k])
+
+
+@pytest.mark.parametrize(
+    ("name", "first_ok", "p99_iterations"),
+    # measured on these 400 targets (2026-12-17): first attempt 86.8%, 82.5%, 79.0%; p99 64, 63, 202 iterations
+    [("stanford.yaml", 0.84, 80), ("ur5.yaml", 0.80, 80), ("panda.yaml", 0.77, 230)],
+)
+def test_cold_tail_random_reachable_targets(name: str, first_ok: float, p99_iterations: float) -> None:
+    # 400 seeded random reachable targets, cold: every one verified, most on the first attempt, a bounded tail.
+    # Before the table (home, then uniform random restarts) on the same targets: first attempt BASE.
+    r = robot(name)
+    T = random_targets(r, 11, 400)
+    res = [ik(r, t) for t in T]
+    assert all(isinstance(x, IKResult) and x.success for x in res)
+    iters = np.array([x.iterations for x in res])
+    restarts = np.array([x.restarts_used for x in res])
+    assert np.mean(restarts == 0) >= first_ok
+    assert np.percentile(iters, 99) <= p99_iterations
+    again = [ik(r, t) for t in T[:20]]  # deterministic
+    for a, b in zip(res, again):
+        assert isinstance(b, IKResult)
+        np.testing.assert_array_equal(a.q, b.q)
+        assert a.iterations == b.iterations
+
+
+def test_warm_solve_ignores_the_table_on_its_first_attempt() -> None:
+    # q0 already meets the target: 0 iterations from q0 itself, whatever the table holds.
+    r = robot("ur5.yaml")
+    q = np.radians([10.0, -70.0, 80.0, -100.0, -80.0, 30.0])
+    res = ik(r, fk(r, q), q0=q)
+    assert isinstance(res, IKResult)
+    assert res.success and res.iterations == 0
+    np.testing.assert_array_equal(res.q, q)
+
+
+def test_failure_still_counts_every_restart() -> None:
+    # An unreachable target: the table's entries and then random starts are all tried, and the reason says how many.
+    r = robot("stanford.yaml")
+    T = fk(r, table(r)[0][3])
+    T[:3, 3] += 5.0
+    res = ik(r, T, restarts=40)
+    assert isinstance(res, IKResult)
+    assert not res.success and res.restarts_used == 40
+    assert "beyond reach" in res.reason or "not found after 40 restarts" in res.reason
