@@ -332,7 +332,7 @@ def compile_in_background(
     process met), or everything when it fails, is compiled here as before."""
     global _compiler
     with _lock:
-        if compiler is not None and _compiler is None:
+        if compiler is not None and _worker is None:  # the worker's exercise is what may hand the compile over
             _compiler = list(compiler)
     _submit(None, None if after is None else (after, timeout))
 
@@ -446,11 +446,23 @@ def _submit(job: Callable[[], None] | None, gate: tuple[threading.Event, float |
                 _busy += 1
                 _jobs.put((functools.partial(_begin, *gate), True))
             _busy += 1
-            _jobs.put((_run_exercise, True))
+            _jobs.put((_run_exercise_first, True))
             _worker.start()
         if job is not None:
             _busy += 1
             _jobs.put((job, True))
+
+
+def _run_exercise_first() -> None:
+    """The worker's first job: the exercise, whose first cache miss may hand the compiling to the compiler process
+    (compile_in_background). An argument type met later, once the cache holds the exercise's, is compiled here: the
+    child would find only what the cache has already."""
+    global _compiler
+    try:
+        _run_exercise()
+    finally:
+        with _lock:
+            _compiler = None
 
 
 def _run_exercise() -> None:

@@ -200,11 +200,16 @@ _jit.wait()
 assert _jit.ready() and not isinstance(tiny.twice, _jit.Kernel)  # compiled (swapped into its module) ...
 assert list(tiny.twice(np.arange(3.0))) == [0.0, 2.0, 4.0]
 print("compiled here:", len(compiled_in))  # ... by numba in this process, or loaded from the child's cache
+# a type the exercise does not use, met later: compiled here (the child would only load what the cache holds)
+assert list(tiny.twice(np.arange(3, dtype=np.int64))) == [0, 2, 4]
+_jit.wait()
+assert _jit.ready()
+print("then compiled here:", len(compiled_in))
 """
 # The compiler: as app/ui/compiler.py's main (the same watch on its stdin), for the tiny module only.
 CHILD = (
     "import sys; sys.path.insert(0, '.'); from app.ui.compiler import exit_with_server; exit_with_server(); "
-    "import tiny; from app.kinematics import _jit; _jit.compile_now()"
+    "open('runs.txt', 'a').write('ran\\n'); import tiny; from app.kinematics import _jit; _jit.compile_now()"
 )
 
 
@@ -228,6 +233,8 @@ def test_a_compiler_process_fills_the_cache_and_the_worker_only_loads(tmp_path: 
     done = _run_parent(tmp_path, [sys.executable, "-c", CHILD])
     assert done.returncode == 0, done.stderr[-3000:]
     assert "compiled here: 0" in done.stdout, done.stdout
+    assert "then compiled here: 0" not in done.stdout, done.stdout  # the int64 signature: numba compiled it here
+    assert (tmp_path / "runs.txt").read_text() == "ran\n"  # the compiler ran once, for the exercise's kernels
     assert done.stderr.count(_jit.NOTICE) == 1, done.stderr
 
 
