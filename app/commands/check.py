@@ -12,7 +12,8 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
         name,
         help="validate robot, scene, URDF and program files",
         description="Load and validate each file (robot and scene YAML, URDF, teach programs *.program.yaml, URDF "
-        "sidecars *.pendant.yaml); print one line per file. Exit code 1 if any file is invalid.",
+        "sidecars *.pendant.yaml); print one line per file. A program for a robot with torque limits (tau_max) is "
+        "planned and fails at the first sample past them. Exit code 1 if any file is invalid.",
     )
     p.add_argument("files", nargs="+", metavar="FILE", help="robot (.yaml), scene (.yaml) or URDF (.urdf) files")
     p.set_defaults(run=run)
@@ -27,7 +28,8 @@ def _check_companion(path: str) -> str | None:
 
         program, robot = load_program(path)
         line = f"{path}: ok: program {program.name} for {robot.name} ({len(program.moves)} moves)"
-        if robot.has_dynamics and program.moves:
+        if robot.has_dynamics and program.moves and any(math.isfinite(x) for x in robot.tau_max):
+            # the torque check plans the program (hundreds of IK solves); only a finite tau_max can be exceeded
             from app.robotfile.plan import plan
             from app.robotfile.torques import first_overload
 
@@ -35,8 +37,7 @@ def _check_companion(path: str) -> str | None:
             over = first_overload(robot, plan(robot, program, q0))
             if over is not None:
                 raise ValueError(f"{path}: torque limit: {over.describe(robot)}")
-            if any(math.isfinite(x) for x in robot.tau_max):
-                line += "; joint torques within tau_max"
+            line += "; joint torques within tau_max"
         return line
     if name.endswith((".pendant.yaml", ".pendant.yml")):
         from pathlib import Path

@@ -87,3 +87,21 @@ def test_cli_reports(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     shutil.copy(ROBOTS / "puma560.yaml", folder / "puma560.yaml")  # no tau_max: nothing to report
     assert main(["check", str(folder / "lift.program.yaml")]) == 0
     assert "ok: program lift" in capsys.readouterr().out
+
+
+def test_check_plans_only_where_a_torque_limit_can_be_exceeded(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A program is planned (hundreds of IK solves, seconds on a first start) only for the torque check, so never for a
+    robot without a finite tau_max: the seed Puma has dynamics and no limits."""
+    import app.robotfile.plan as plan_module
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise AssertionError("check planned a program it cannot find past a torque limit")
+
+    monkeypatch.setattr(plan_module, "plan", refuse)
+    folder = limited(tmp_path, 40.0)
+    shutil.copy(ROBOTS / "puma560.yaml", folder / "puma560.yaml")  # dynamics, no tau_max
+    assert main(["check", str(folder / "lift.program.yaml")]) == 0
+    assert "ok: program lift" in capsys.readouterr().out
+    assert main(["check", str(ROBOTS / "puma560_seed.program.yaml")]) == 0
