@@ -11,11 +11,10 @@ Per coordinate limits `L` (n, 4):
 Solve parameters `S` (NS + 6 + NT + K·(n + 12),): S[0:NS] = tol, max_iter, restarts, seed, then the six mask
 weights, then the start table: K, cold (1.0: the first attempt starts from the table entry whose pose is nearest the
 target instead of from q_start), the K starts (K·n, row-major) and their tool poses (K·12, each the top 3 × 4 of fk).
-Restarts take the table's starts in order (skipping the one a cold solve began with), after the first
-_TABLE_FIRST alternately with random ones, then random ones. A plain
-S (NS + 6,) has no table (the closed form's polish). The start q (n,) of the first attempt and the reference q (n,)
-that revolute results are moved nearest to (modulo 2π) are separate arguments, so S is built once per robot, mask
-and settings (ik.py caches it) and never copied.
+The first _TABLE_FIRST restarts take the table's starts in order (skipping the one a cold solve began with), later
+ones are random. A plain S (NS + 6,) has no table (the closed form's polish). The start q (n,) of the first attempt
+and the reference q (n,) that revolute results are moved nearest to (modulo 2π) are separate arguments, so S is
+built once per robot, mask and settings (ik.py caches it) and never copied.
 Output `out` (n + NI,): the solution q (n,) then INFO: position error [m], rotation error [rad], iterations (all
 attempts), restarts used, success (1.0 / 0.0).
 """
@@ -43,7 +42,7 @@ _MU_DOWN = 0.2  # after an accepted step
 _MU_UP = 5.0  # after a rejected step
 _STALL_WINDOW = 5  # iterations; an attempt that does not cut its cost to _STALL_DROP within a window is abandoned
 _STALL_DROP = 0.7
-_TABLE_FIRST = 4  # restarts that take the start table's entries before they alternate with random starts
+_TABLE_FIRST = 8  # restarts that take the start table's entries; later ones are uniform random starts
 _STEP_MAX = 1.0  # largest joint step of an iteration [rad | m]: a longer one is scaled down (the same direction)
 _TWO_PI = 2.0 * math.pi
 _H_PROBE = 0.1  # finite-difference step of the geodesic acceleration, in units of the LM step
@@ -408,8 +407,8 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
             used = attempt
             if nxt == first:
                 nxt += 1
-            # the table first, then alternately with uniform random starts: a target near the limits may need one
-            if nxt < K and (attempt <= _TABLE_FIRST or attempt % 2 == 1):
+            # the table first, then uniform random starts: a target near the limits may need one
+            if nxt < K and attempt <= _TABLE_FIRST:
                 for j in range(n):
                     q[j] = starts[nxt, j]
                 nxt += 1

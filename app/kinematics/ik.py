@@ -9,7 +9,7 @@ at a limit whose step points outwards is held and the step solved again, every s
 (revolute joints whose range covers a full turn wrap by 2π, prismatic joints never wrap, continuous joints are free).
 A cold solve starts from the entry of a fixed per-robot table of starts (home and 31 configurations drawn once from the
 middle half of each joint's range, _start_table) whose pose is nearest the target; a start that stalls is followed
-by restarts from the table's other entries, then by random ones inside the limits from a seeded generator
+by restarts from the table's entries (the first 8), then by random ones inside the limits from a seeded generator
 (splitmix64 in the kernel, so a batch needs no per-target numpy state; the same seed gives the same result). A warm
 solve starts from q0 and restarts the same way.
 
@@ -49,7 +49,7 @@ from .mask import sampling_range
 from .transforms import rotation_log
 
 DEFAULT_MAX_ITER = 100  # iterations per attempt
-DEFAULT_RESTARTS = 50  # random restarts after the first attempt
+DEFAULT_RESTARTS = 100  # restarts after the first attempt (start-table entries, then random starts)
 
 
 @dataclass(frozen=True, eq=False)  # eq on numpy fields is ambiguous: compare the fields
