@@ -35,7 +35,8 @@ BAD_TARGET = 1  # solve's return codes
 BAD_Q0 = 2
 
 # Dimensionless LM damping μ: the damping added to JᵀWJ is μ · mean(diag JᵀWJ).
-_MU0 = 5e-2  # first step of an attempt: close to Gauss–Newton, but safe at a singular start
+_MU0_WARM = 1e-2  # first step of a warm attempt (from q0): close to Gauss–Newton, but safe at a singular start
+_MU0 = 5e-2  # first step of a cold attempt (a table entry or a random start, farther away): a little more damped
 _MU_MIN = 1e-10  # floor: quadratic-like finish near the solution, still positive definite for redundant arms
 _MU_MAX = 1e8  # above this the attempt is stuck (every step made the error worse)
 _MU_DOWN = 0.2  # after an accepted step
@@ -225,8 +226,8 @@ def _scratch(n, k):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res):  # pragma: no cover - compiled
-    """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached.
+def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # pragma: no cover - compiled
+    """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping.
 
     Scratch, allocated once per target: Wv (8, max(n, 6)) vectors, Wm the tuple from _scratch, fixed (n,).
     res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
@@ -247,7 +248,7 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res):  # pr
     res[0], res[1], res[2] = pe, re, cost
     if pe <= tol and re <= tol:
         return 0, True
-    mu = _MU0
+    mu = mu0
     it = 0
     slow = True
     window_cost = cost
@@ -419,7 +420,8 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                     if not (math.isfinite(lo) and math.isfinite(hi)):
                         lo, hi = -math.pi, math.pi
                     q[j] = lo + (hi - lo) * _rand(state)
-        iters, ok = _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res)
+        mu0 = _MU0_WARM if attempt == 0 and first < 0 else _MU0
+        iters, ok = _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0)
         total += iters
         if ok or res[2] < best_cost:
             best_cost = res[2]
