@@ -2,7 +2,7 @@
 
 For each robot, N random reachable targets T = fk(q_true) with q_true uniform inside the joint limits:
 - cold: ik(robot, T) with q0=None, one call per target: median, mean, p95, p99, max, and the p99 of its CPU time
-  (time.thread_time; on a loaded machine the wall tail is mostly waiting for a core);
+  (time.thread_time; on a loaded machine the wall tail is mostly waiting for a core) and of its LM iterations;
 - warm: q0 = q_true + noise (0.05 rad on revolute joints, 0.005 m on prismatic ones), moved into the limits;
 - solved: ik on a target its q0 already meets (0 iterations): the per-call overhead around the compiled kernel, µs;
 - batch: ik(robot, T_all) on the (N, 4, 4) stack, cold and warm (median of three runs); '1 thr/s' is the cold batch
@@ -66,11 +66,12 @@ def verified(robot: Robot, q: np.ndarray, T: np.ndarray, tol: float) -> np.ndarr
 
 def single(
     robot: Robot, T: np.ndarray, Q0: np.ndarray | None, tol: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(wall times [s], CPU times [s] (time.thread_time: what the solve cost, without the waits for a core that a
-    shared machine adds to the wall tail), q (N, n), claimed successes (N,))."""
+    shared machine adds to the wall tail), LM iterations (N,), q (N, n), claimed successes (N,))."""
     times = np.empty(len(T))
     cpu = np.empty(len(T))
+    iters = np.empty(len(T))
     q = np.empty((len(T), robot.n))
     claimed = np.empty(len(T), dtype=bool)
     for i in range(len(T)):
@@ -81,8 +82,8 @@ def single(
         times[i] = time.perf_counter() - t0
         cpu[i] = time.thread_time() - c0
         assert isinstance(res, IKResult)
-        q[i], claimed[i] = res.q, res.success
-    return times, cpu, q, claimed
+        q[i], claimed[i], iters[i] = res.q, res.success, res.iterations
+    return times, cpu, iters, q, claimed
 
 
 def batch(robot: Robot, T: np.ndarray, Q0: np.ndarray | None, tol: float, repeats: int = 3) -> tuple[float, object]:
@@ -138,7 +139,7 @@ def main() -> None:
     print("('!' after a path time: no 5 cm line from the first 10 targets solved; the time is of a path that stops)")
     head = (
         f"{'robot':<18}{'mask':<8}{'cold ok':>9}{'warm ok':>9}{'cold med':>10}{'cold mean':>10}{'cold p95':>10}"
-        f"{'cold p99':>10}{'cold max':>10}{'cpu p99':>10}"
+        f"{'cold p99':>10}{'cold max':>10}{'cpu p99':>10}{'it p99':>8}"
         f"{'warm med':>10}{'warm p95':>10}{'solved µs':>10}{'batch/s':>10}{'1 thr/s':>10}{'warm b/s':>10}"
         f"{'path ms':>9}{'false ok':>9}"
     )
@@ -152,8 +153,8 @@ def main() -> None:
         Q0 = np.clip(q_true + noise, robot.qlim[:, 0], robot.qlim[:, 1])
         ik(robot, T[0])  # compile / load the kernels
         ik_batch(robot, T[:4])
-        tc, uc, qc, cc = single(robot, T, None, tol)
-        tw, _, qw, cw = single(robot, T, Q0, tol)
+        tc, uc, ic, qc, cc = single(robot, T, None, tol)
+        tw, _, _, qw, cw = single(robot, T, Q0, tol)
         t_solved = solved_us(robot, T, q_true, tol)
         t_path, path_ok = path_ms(robot, T, q_true, tol)
         vc, vw = verified(robot, qc, T, tol), verified(robot, qw, T, tol)
@@ -172,6 +173,7 @@ def main() -> None:
             f"{robot.name[:17]:<18}{mask:<8}{100 * vc.mean():>8.2f}%{100 * vw.mean():>8.2f}%"
             f"{1e3 * np.median(tc):>10.3f}{1e3 * np.mean(tc):>10.3f}{1e3 * np.percentile(tc, 95):>10.3f}"
             f"{1e3 * np.percentile(tc, 99):>10.3f}{1e3 * np.max(tc):>10.3f}{1e3 * np.percentile(uc, 99):>10.3f}"
+            f"{np.percentile(ic, 99):>8.0f}"
             f"{1e3 * np.median(tw):>10.3f}{1e3 * np.percentile(tw, 95):>10.3f}{t_solved:>10.1f}"
             f"{vb.sum() / tb:>10.0f}{vb1.sum() / tb1:>10.0f}{vbw.sum() / tbw:>10.0f}"
             f"{t_path:>8.2f}{'' if path_ok else '!':1}{false_ok:>9d}"
