@@ -325,7 +325,7 @@ def compile_in_background(
     built). Until then every kernel runs as Python and numba is not even imported: its import and set-up (~1.5 s of
     CPU) would take the interpreter lock from that first page in turns.
     compiler: a command (argv) that compiles every kernel into numba's cache in a process of its own and exits when
-    this process's end of its stdin closes (a server passes `pendant warm-up`'s, app/commands/warm_up.py). It runs
+    this process's end of its stdin closes (a server passes app/ui/compiler.py's `command()`). It runs
     once, at the first kernel numba's cache lacks, while the worker waits; the worker then loads the kernels from
     the cache. Compiling here holds this interpreter's lock for minutes: a server's slider moves took 50-70 ms
     (p99 200-450 ms) meanwhile, measured 2026-12-17. What the child did not compile (an argument type only this
