@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from ._jit import njit
-from ._kernels import _fk_into, _jacobian_into
+from ._kernels import _fk_into, _jacobian_cols, _motion, _mul_const, _mul_full
 
 NS = 4  # scalar parameters at the front of S
 NI = 5  # info entries after q in out
@@ -212,12 +212,12 @@ def _normal_eq(J, e, w, A, g):  # pragma: no cover - compiled
 @njit(cache=True, inline="always")
 def _scratch(n, k):  # pragma: no cover - compiled
     """The 2-D work arrays of _attempt, allocated once per target:
-    (T (3, 4), Tp (3, 4), J (6, n), Jn (6, n), axes (k, 3), orig (k, 3), A (n, n), M (n, n))."""
+    (T (3, 4), Tp (3, 4), J (6, n), C (k + 1, 3, 4), axes (k, 3), orig (k, 3), A (n, n), M (n, n))."""
     return (
         np.empty((3, 4)),
         np.empty((3, 4)),
         np.empty((6, n)),
-        np.empty((6, n)),
+        np.empty((k + 1, 3, 4)),
         np.empty((k, 3)),
         np.empty((k, 3)),
         np.empty((n, n)),
@@ -225,15 +225,50 @@ def _scratch(n, k):  # pragma: no cover - compiled
     )
 
 
+@njit(cache=True, inline="always")
+def _merge(P, path, BT, C):  # pragma: no cover - compiled
+    """C (k + 1, 3, 4) <- the chain's constant frames between its k motions (top 3 × 4 rows): C[0] = base · pre of
+    path[0], C[m] = post of path[m − 1] · pre of path[m], C[k] = post of path[k − 1] · tool (P's layout in
+    compiled.py). The pose is then C[0] · M_0(q) · C[1] · … · M_{k−1}(q) · C[k]: one constant product a link where
+    _kernels._fk_into makes two, the same transform rounded differently (~1e-16; the result is verified with
+    _fk_into). Built once per solve: ~k + 1 products, against two per link in every fk of every iteration."""
+    k = path.shape[0]
+    for r in range(3):
+        for c in range(4):
+            C[0, r, c] = BT[0, r, c]
+    for m in range(k):
+        i = path[m]
+        _mul_const(C[m], P, i, 0)
+        for r in range(3):
+            for c in range(4):
+                C[m + 1, r, c] = P[i, 12 + 4 * r + c]
+    _mul_full(C[k], BT[1])
+
+
+@njit(cache=True, inline="always")
+def _pose(C, P, path, q, T, axes, orig):  # pragma: no cover - compiled
+    """T (3, 4) <- the tool pose at q from the merged chain C (_merge); axes, orig (k, 3) <- each motion's world
+    axis and origin before it (what _kernels._jacobian_cols builds J from)."""
+    for r in range(3):
+        for c in range(4):
+            T[r, c] = C[0, r, c]
+    for m in range(path.shape[0]):
+        for r in range(3):
+            axes[m, r] = T[r, 2]
+            orig[m, r] = T[r, 3]
+        _motion(T, P, path[m], q)
+        _mul_full(T, C[m + 1])
+
+
 @njit(cache=True)
-def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # pragma: no cover - compiled
+def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # pragma: no cover - compiled
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping.
 
-    Scratch, allocated once per target: Wv (8, max(n, 6)) vectors, Wm the tuple from _scratch, fixed (n,).
-    res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
+    Scratch, allocated once per target: Wv (8, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
+    _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
     """
     n = q.shape[0]
-    T, Tp, J, Jn, axes, orig, A, M = Wm
+    T, Tp, J, C, axes, orig, A, M = Wm
     e = Wv[5, :6]
     en = Wv[6, :6]
     ev = Wv[7, :6]
@@ -242,12 +277,13 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0): 
     qn = Wv[2, :n]
     acc = Wv[3, :n]
     gv = Wv[4, :n]
-    _jacobian_into(P, path, BT, q, T, axes, orig, J)
+    _pose(C, P, path, q, T, axes, orig)
     _log_err(Tt, T, e)
     pe, re, cost = _norms(e, w)
     res[0], res[1], res[2] = pe, re, cost
     if pe <= tol and re <= tol:
         return 0, True
+    _jacobian_cols(P, path, T, axes, orig, J)
     mu = mu0
     it = 0
     slow = True
@@ -282,7 +318,7 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0): 
         if slow:
             for j in range(n):
                 qn[j] = q[j] + _H_PROBE * dq[j]
-            _fk_into(P, path, BT, qn, Tp)
+            _pose(C, P, path, qn, Tp, axes, orig)
             _log_err(Tt, Tp, ev)
             for r in range(6):
                 jv = 0.0
@@ -312,13 +348,13 @@ def _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0): 
         for j in range(n):
             qn[j] = q[j] + scale * (dq[j] + half * acc[j])
         _project(qn, L)
-        _jacobian_into(P, path, BT, qn, T, axes, orig, Jn)
+        _pose(C, P, path, qn, T, axes, orig)
         _log_err(Tt, T, en)
         pe_n, re_n, cost_n = _norms(en, w)
         if cost_n < cost:
             for j in range(n):
                 q[j] = qn[j]
-            J, Jn = Jn, J
+            _jacobian_cols(P, path, T, axes, orig, J)  # only at an accepted point: a rejected step needs no J
             e, en = en, e
             slow = cost_n > _FAST * cost
             pe, re, cost = pe_n, re_n, cost_n
@@ -376,6 +412,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     k = path.shape[0]
     Wv = np.empty((8, max(n, 6)))
     Wm = _scratch(n, k)
+    _merge(P, path, BT, Wm[3])
     fixed = np.zeros(n, dtype=np.bool_)
     res = np.empty(3)
     K = int(S[NS + 6]) if S.shape[0] > NS + 6 else 0
@@ -421,7 +458,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                         lo, hi = -math.pi, math.pi
                     q[j] = lo + (hi - lo) * _rand(state)
         mu0 = _MU0_WARM if attempt == 0 and first < 0 else _MU0
-        iters, ok = _attempt(P, path, BT, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0)
+        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0)
         total += iters
         if ok or res[2] < best_cost:
             best_cost = res[2]
@@ -433,7 +470,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     # Verify at the returned q: the residual recomputed from scratch and the limits checked inclusively.
     T = Wm[0]
     e = Wv[5, :6]
-    _fk_into(P, path, BT, best, T)  # the same operations as the pose part of _jacobian_into
+    _fk_into(P, path, BT, best, T)  # the chain's own fk, not the iterations' merged one: fk's answer is verified
     _log_err(Tt, T, e)
     pe, re, _ = _norms(e, w)
     inside = True

@@ -163,7 +163,8 @@ def fk_all(P, parent, BT, q, out):  # pragma: no cover - compiled
 def _jacobian_into(P, path, BT, q, T, axes, orig, J):  # pragma: no cover - compiled
     """T (3, 4) <- fk; J (6, n) <- geometric Jacobian at the tool point in world axes; axes, orig (k, 3) are scratch.
 
-    The allocation-free body of jacobian_world, for callers that evaluate it in a loop (the IK kernels).
+    The allocation-free body of jacobian_world; the IK kernels record axes and origins on a merged chain of their own
+    (_ik_kernels._pose) and share _jacobian_cols.
     """
     k = path.shape[0]
     for r in range(3):
@@ -178,9 +179,16 @@ def _jacobian_into(P, path, BT, q, T, axes, orig, J):  # pragma: no cover - comp
         _motion(T, P, i, q)
         _mul_const(T, P, i, 12)
     _mul_full(T, BT[1])
+    _jacobian_cols(P, path, T, axes, orig, J)
+
+
+@njit(cache=True, inline="always")
+def _jacobian_cols(P, path, T, axes, orig, J):  # pragma: no cover - compiled
+    """J (6, n) <- the geometric Jacobian at the tool point of T (3, 4) in world axes, from each path joint's world
+    axis and origin before its motion, axes, orig (k, 3) (as _jacobian_into records them)."""
     J[:, :] = 0.0
     px, py, pz = T[0, 3], T[1, 3], T[2, 3]
-    for m in range(k):
+    for m in range(path.shape[0]):
         i = path[m]
         j = int(P[i, 25])
         w = P[i, 26]
