@@ -111,6 +111,10 @@ class PendantServer:
         self._disable_share_tunnel()
         self.viser.gui.configure_theme(show_share_button=False, control_width="medium", brand_color=(0, 114, 178))
         self.viser.gui.set_panel_label("Pendant")
+        # No image-based lighting: viser's default environment map costs a browser without a GPU (headless Chromium,
+        # a classroom VM) ~20 s of blocked page before the sliders are drawn (issue #19); each scene lights its robots
+        # with a hemisphere light instead (scene.py)
+        self.viser.scene.configure_environment_map(None)
         self.host = host
         self.port = self.viser.get_port()
         self.sessions: dict[int, Session] = {}

@@ -40,6 +40,7 @@ class WireClient:
         self._transfers: dict[str, dict[str, Any]] = {}
         self.nodes: dict[str, dict[str, Any]] = {}  # scene node name -> its creation message (type, owner, props)
         self.errors: list[BaseException] = []
+        self.environment: dict[str, Any] | None = None  # the latest EnvironmentMapMessage (None: viser's default map)
         self._cond = threading.Condition()
         self._loop = asyncio.new_event_loop()
         self._ws: Any = None
@@ -195,6 +196,8 @@ class WireClient:
                         self.positions[m["name"]] = position
                     if wxyz is not None:
                         self.orientations[m["name"]] = wxyz
+                if kind == "EnvironmentMapMessage":
+                    self.environment = m
                 if kind == "ResetGuiMessage":
                     self.gui.clear()
                 elif kind.startswith("Gui") and "uuid" in m and "props" in m:
