@@ -24,8 +24,9 @@ def command() -> list[str]:
 
 def main() -> None:
     """Load or compile every kernel of every floor into numba's cache (what `pendant warm-up` does); exit_with_server
-    first."""
+    first. At the lowest CPU priority: the server's tabs and the browser drawing the first page come before it."""
     exit_with_server()
+    os.nice(19)
     import app.collision  # noqa: F401  (registers the collision kernels' exercise beside the kinematics')
     from app.kinematics.warm import warm_up
 

@@ -67,6 +67,8 @@ def served_on_an_empty_cache(tmp_path: Path) -> Iterator[str]:
         # ... in a child process (app/ui/compiler.py), not under the server's interpreter lock
         assert wait_until(lambda: _compilers(proc.pid), timeout=60), "no compiler process"
         compilers = _compilers(proc.pid)
+        # ... at the lowest CPU priority, behind the tabs and the browser drawing the first page
+        assert wait_until(lambda: all(_nice(pid) == 19 for pid in compilers), timeout=20), compilers
     finally:
         proc.terminate()
         proc.wait(20)
@@ -87,6 +89,14 @@ def _compilers(pid: int) -> list[int]:
             if b"app.ui.compiler" in cmdline:
                 out.append(int(child))
     return out
+
+
+def _nice(pid: int) -> int | None:
+    """The process's nice value (field 19 of /proc/<pid>/stat), None once it has gone."""
+    try:
+        return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[16])
+    except FileNotFoundError:
+        return None
 
 
 def _alive(pid: int) -> bool:
