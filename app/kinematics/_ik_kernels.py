@@ -41,8 +41,12 @@ _MU_MIN = 1e-10  # floor: quadratic-like finish near the solution, still positiv
 _MU_MAX = 1e8  # above this the attempt is stuck (every step made the error worse)
 _MU_DOWN = 0.2  # after an accepted step
 _MU_UP = 5.0  # after a rejected step
-_STALL_WINDOW = 5  # iterations; an attempt that does not cut its cost to _STALL_DROP within a window is abandoned
-_STALL_DROP = 0.7
+# An attempt whose cost, over any _STALL_WINDOW consecutive iterations (a sliding window, checked every iteration),
+# did not drop to _STALL_DROP of its value is abandoned. Checked every iteration, a crawling attempt is given up
+# ~2-3 iterations sooner than by fixed windows (5 to 0.7 before): cold LM-iteration p99 on 10,000 targets Stanford
+# 87 -> 81, UR5 80 -> 73, Panda 164 -> 145, all solved; 0.7 sliding lost a Stanford target, window 4 too.
+_STALL_WINDOW = 5
+_STALL_DROP = 0.8
 _TABLE_FIRST = 8  # restarts that take the start table's entries; later ones are uniform random starts
 _STEP_MAX = 1.0  # largest joint step of an iteration [rad | m]: a longer one is scaled down (the same direction)
 _TWO_PI = 2.0 * math.pi
@@ -264,7 +268,7 @@ def _pose(C, P, path, q, T, axes, orig):  # pragma: no cover - compiled
 def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # pragma: no cover - compiled
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping.
 
-    Scratch, allocated once per target: Wv (8, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
+    Scratch, allocated once per target: Wv (9, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
     _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
     """
     n = q.shape[0]
@@ -287,8 +291,8 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # p
     mu = mu0
     it = 0
     slow = True
-    window_cost = cost
-    window_it = 0
+    ring = Wv[8, :_STALL_WINDOW]  # ring[it % _STALL_WINDOW]: the cost after iteration it (0: at the start)
+    ring[0] = cost
     while it < max_iter:
         it += 1
         scale = _normal_eq(J, e, w, A, g)
@@ -367,11 +371,10 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # p
             mu *= _MU_UP
             if mu > _MU_MAX:
                 return it, False  # a local minimum (or a tol below what float64 can reach)
-        if it - window_it >= _STALL_WINDOW:
-            if cost > _STALL_DROP * window_cost:
-                return it, False  # crawling: a restart is cheaper
-            window_cost = cost
-            window_it = it
+        slot = it % _STALL_WINDOW
+        if it >= _STALL_WINDOW and cost > _STALL_DROP * ring[slot]:
+            return it, False  # crawling over the last window: a restart is cheaper
+        ring[slot] = cost
     return it, False
 
 
@@ -410,7 +413,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     q = np.empty(n)
     best = np.empty(n)
     k = path.shape[0]
-    Wv = np.empty((8, max(n, 6)))
+    Wv = np.empty((9, max(n, 6)))
     Wm = _scratch(n, k)
     _merge(P, path, BT, Wm[3])
     fixed = np.zeros(n, dtype=np.bool_)

@@ -70,6 +70,7 @@ def test_cold_solve_starts_from_the_table_entry_nearest_the_target(k: int) -> No
     # measured on these 400 targets (2026-12-17): first attempt 86.8%, 82.5%, 79.0%; p99 64, 63, 188 iterations;
     # main before the start table (home, then uniform random restarts): 71.3%, 86.5%, 76.8%; p99 159, 81, 175
     # (on 2,000 targets the p99 is lower on all three, 192 / 102 / 201 -> 83 / 86 / 153: docs/benchmarks.md)
+    # with the sliding stall window (2026-12-17): first attempt 86.0%, 81.0%, 78.0%; p99 63, 66, 174 iterations
     [("stanford.yaml", 0.84, 80), ("ur5.yaml", 0.80, 80), ("panda.yaml", 0.77, 230)],
 )
 def test_cold_tail_random_reachable_targets(name: str, first_ok: float, p99_iterations: float) -> None:
