@@ -426,8 +426,26 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     if K > 0 and S[NS + 7] > 0.5:
         e = Wv[5, :6]
         low = np.inf
+        w_rot = min(w[3], w[4], w[5])
         for k in range(K):
-            _log_err(Tt, poses[k], e)
+            Tk = poses[k]
+            # A lower bound of the entry's cost first, without the rotation log: the position terms, plus
+            # min(rotation weights) · 2(1 − cos θ) <= Σ w·e² over the rotation rows (2(1 − cos θ) <= θ², and
+            # 2(1 − cos θ) = 3 − trace(R_t · R_kᵀ)). An entry it already puts above the best one so far is skipped;
+            # the margin keeps rounding from skipping a near tie, so the entry chosen is the one the full scan chose.
+            lb = 0.0
+            for r in range(3):
+                d = Tt[r, 3] - Tk[r, 3]
+                lb += w[r] * d * d
+            if w_rot > 0.0:
+                tr = 0.0
+                for r in range(3):
+                    for c in range(3):
+                        tr += Tt[r, c] * Tk[r, c]
+                lb += w_rot * max(3.0 - tr, 0.0)
+            if lb * (1.0 - 1e-9) - 1e-12 >= low:
+                continue
+            _log_err(Tt, Tk, e)
             c = _norms(e, w)[2]
             if c < low:
                 low = c

@@ -11,6 +11,7 @@ import pytest
 
 from app.kinematics import Robot, fk
 from app.kinematics.ik import START_TABLE, IKResult, _limits, _start_table, ik
+from app.kinematics.transforms import rotation_log
 from app.robotfile import load_robot
 
 ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
@@ -63,6 +64,27 @@ def test_cold_solve_starts_from_the_table_entry_nearest_the_target(k: int) -> No
     assert isinstance(res, IKResult)
     assert res.success and res.iterations == 0 and res.restarts_used == 0
     np.testing.assert_array_equal(res.q, Q[k])
+
+
+@pytest.mark.parametrize(
+    ("name", "mask"),
+    [("stanford.yaml", None), ("panda.yaml", None), ("scara.yaml", [1.0, 1.0, 1.0, 0.0, 0.0, 1.0])],
+)
+def test_cold_start_is_the_entry_of_lowest_masked_cost(name: str, mask: list[float] | None) -> None:
+    # The kernel bounds each entry's cost before computing its rotation log and skips the hopeless ones; the entry
+    # it starts from must still be the argmin of the full cost, here computed independently with numpy. With no
+    # iterations and no restarts the answer is that start itself (modulo 2π on revolute joints).
+    r = robot(name)
+    Q, P = table(r)
+    w = np.asarray(r.task_mask if mask is None else mask, dtype=float)
+    for T in random_targets(r, 5, 150):
+        dp = T[:3, 3] - P[:, :, 3]
+        dr = rotation_log(T[:3, :3][None] @ np.swapaxes(P[:, :, :3], 1, 2))
+        k = int(np.argmin((w[:3] * dp**2).sum(axis=1) + (w[3:] * dr**2).sum(axis=1)))
+        res = ik(r, T, mask=mask, max_iter=0, restarts=0, method="numerical")
+        assert isinstance(res, IKResult)
+        np.testing.assert_allclose(np.cos(res.q - Q[k]), 1.0, atol=1e-12)
+        np.testing.assert_allclose(np.sin(res.q - Q[k]), 0.0, atol=1e-6)
 
 
 @pytest.mark.parametrize(
