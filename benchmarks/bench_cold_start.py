@@ -9,10 +9,14 @@ than the wall time on a loaded machine.
 - serve, first slider: spawned until the first joint slider ("J1 ...") arrives over the websocket, as a browser sees
   it (app/ui/wsclient.py); then "slider -> scene" is the time from moving that slider to the tool frame being drawn
   where fk puts it.
+- Chromium (headless Debian chromium, software WebGL, as the tests run it): the browser is open already, as a user's
+  is; `pendant serve` is spawned and the page opened as soon as the URL is printed. "J1 drawn" is spawn until the
+  slider's label is visible in the page (Playwright's visibility: drawn, not only in the DOM), "typed J1 -> drawn" the
+  time from entering a J1 value to the page's composed tool frame being where fk puts it. --only chromium for these.
 - one-shot commands on the seed robots (fk, ik, traj, workspace, check, export, import-matlab) until they exit, and
   a script: `import app`, a first app.fk and a first app.ik.
 
-    python benchmarks/bench_cold_start.py [--repeats 3] [--only serve|commands] [--warm-cache DIR]
+    python benchmarks/bench_cold_start.py [--repeats 3] [--only serve|chromium|commands] [--warm-cache DIR]
 
 --warm-cache: a numba cache `pendant warm-up` filled already (NUMBA_CACHE_DIR=DIR pendant warm-up), used as the warm
 one instead of compiling everything first (minutes on a loaded 2-core machine).
@@ -161,10 +165,57 @@ def serve(cache: Path) -> tuple[float, float, float, float]:
         proc.wait(10)
 
 
+def chromium(cache: Path, profile: Path) -> tuple[float, float]:
+    """(s from spawning `pendant serve` to "J1" drawn in an already open Chromium, s from typing a J1 value to the drawn
+    tool frame following it)."""
+    sys.path.insert(0, str(ROOT))
+    from app import fk, load_robot
+    from app.ui.scene import tool_node
+    from tests.ui.browser import chromium_page, drawn_matrices, slider_box
+
+    robot = load_robot(ROOT / "robots" / "scara.yaml")  # the default robot
+    target = fk(robot, np.array([math.radians(40.0), 0, 0, 0]))[:3, 3]
+    node = tool_node(robot)
+    with chromium_page(profile) as page:
+        page.goto("about:blank")
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(
+            [*PENDANT, "serve", "--port", "0", "robots"],
+            cwd=ROOT,
+            env=env_with(cache),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            text=True,
+        )
+        try:
+            assert proc.stdout is not None
+            url = next((m.group(1) for line in proc.stdout if (m := re.search(r"serving at (http://\S+)", line))), None)
+            if url is None:
+                raise RuntimeError("pendant serve printed no URL")
+            page.goto(url, wait_until="commit")
+            page.get_by_text("J1 (R, °)").wait_for(timeout=180_000)
+            t_drawn = time.perf_counter() - t0
+            box = slider_box(page, "J1 (R, °)")
+            t1 = time.perf_counter()
+            box.fill("40")
+            box.press("Enter")
+            while True:
+                T = drawn_matrices(page, [node]).get(node)
+                if T is not None and np.allclose(T[:3, 3], target, atol=1e-6):
+                    break
+                if time.perf_counter() - t1 > 120:
+                    raise RuntimeError("the drawn scene did not follow the typed J1")
+                time.sleep(0.005)
+            return t_drawn, time.perf_counter() - t1
+        finally:
+            proc.terminate()
+            proc.wait(10)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--only", choices=("serve", "commands"))
+    ap.add_argument("--only", choices=("serve", "chromium", "commands"))
     ap.add_argument("--warm-cache", type=Path, help="a numba cache pendant warm-up has filled (skips the compile)")
     args = ap.parse_args()
     base = Path(tempfile.mkdtemp(prefix="pendant-cold-"))
@@ -187,7 +238,7 @@ def main() -> None:
             k += 1
             return base / f"empty{k}"
 
-        if args.only != "commands":
+        if args.only in (None, "serve"):
             rows: dict[str, dict[str, list[float]]] = {}
             for _ in range(args.repeats):
                 for label, cache in (("empty", fresh()), ("warm", warm)):  # interleaved
@@ -202,7 +253,17 @@ def main() -> None:
             for what, by in rows.items():
                 e, w = statistics.median(by["empty"]), statistics.median(by["warm"])
                 print(f"  {'pendant serve: ' + what:<52} {e:>12.2f} s      {w:>12.2f} s")
-        if args.only != "serve":
+        if args.only in (None, "chromium"):
+            drawn: dict[str, dict[str, list[float]]] = {}
+            for _ in range(args.repeats):
+                for label, cache in (("empty", fresh()), ("warm", warm)):  # interleaved
+                    d, m = chromium(cache, base / f"profile{k}{label}")
+                    for what, v in (("J1 drawn", d), ("typed J1 -> drawn", m)):
+                        drawn.setdefault(what, {}).setdefault(label, []).append(v)
+            for what, by in drawn.items():
+                e, w = statistics.median(by["empty"]), statistics.median(by["warm"])
+                print(f"  {'Chromium: ' + what:<52} {e:>12.2f} s      {w:>12.2f} s")
+        if args.only in (None, "commands"):
             for name, argv in commands(base):
                 res: dict[str, list[tuple[float, float]]] = {"empty": [], "warm": []}
                 for _ in range(args.repeats):
