@@ -521,12 +521,28 @@ def _finite_target(T, q):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
-def solve(P, path, BT, L, Tt, S, q0, out):  # pragma: no cover - compiled
-    """One target: Tt (4, 4), S (NS + 6,), q0 (n,) the start and the reference, out (n + NI,).
+def solve(G, Tt, q0, out):  # pragma: no cover - compiled
+    """One target: Tt (4, 4), q0 (n,) the start and the reference, out (n + NI,); the chain, limits and S packed in G
+    (ik._pack_single: one array argument where five cost numba's dispatch ~0.4 µs each).
 
     Returns 0, or BAD_TARGET / BAD_Q0 (nothing solved) when Tt / q0 has a non-finite entry: checking here costs
     nothing, where numpy's isfinite reductions cost microseconds a call (ik raises the error).
     """
+    n = int(G[0])
+    nj = int(G[1])
+    k = int(G[2])
+    o = 4
+    path = np.empty(k, dtype=np.int64)
+    for m in range(k):
+        path[m] = int(G[o + m])
+    o += k
+    P = G[o : o + 28 * nj].reshape((nj, 28))
+    o += 28 * nj
+    BT = G[o : o + 32].reshape((2, 4, 4))
+    o += 32
+    L = G[o : o + 4 * n].reshape((n, 4))
+    o += 4 * n
+    S = G[o : o + int(G[3])]
     bad = _finite_target(Tt, q0)
     if bad == 0:
         _solve_core(P, path, BT, L, Tt, S, q0, q0, out)

@@ -172,7 +172,9 @@ class _Plan(NamedTuple):
     S: Array  # the kernels' parameters with the start table (see _ik_kernels); never written by them
     S_cold: Array  # S for a cold solve (the first attempt from the table entry nearest the target)
     S_polish: Array  # S without restarts: a polish from a closed-form root
-    S_measure: Array  # S without iterations: the verified residual at the start
+    G: Array  # P, path, BT, L and S packed for _ik_kernels.solve (_pack_single)
+    G_cold: Array  # the same with S_cold
+    G_measure: Array  # the same with S without iterations: the verified residual at the start
     closed: bool  # the robot has a closed form for this mask (ik_analytic.applies)
     F: Array  # the closed form's constants for _ik_closed_kernels (ik_analytic.kernel_pack; empty when not closed)
     Ix: NDArray[np.int64]
@@ -220,11 +222,21 @@ def _make_plan(
     S_polish[2] = 0.0
     S_measure = S_polish.copy()
     S_measure[1] = 0.0
+    G, G_cold, G_measure = (_pack_single(P, path, BT, L, x) for x in (S, S_cold, S_measure))
     closed = ik_analytic.applies(robot, w)
     none = (np.empty(0), np.empty(0, np.int64), 0)
     F, Ix, rows = ik_analytic.kernel_pack(robot, head, S_polish, L) if closed else none
     every, labels = ik_analytic.allowed(robot, None), ik_analytic.labels(robot)
-    return _Plan(robot.n, P, path, BT, L, cold, w, S, S_cold, S_polish, S_measure, closed, F, Ix, rows, every, labels)
+    return _Plan(
+        robot.n, P, path, BT, L, cold, w, S, S_cold, S_polish, G, G_cold, G_measure, closed, F, Ix, rows, every, labels
+    )
+
+
+def _pack_single(P: Array, path: NDArray[np.int64], BT: Array, L: Array, S: Array) -> Array:
+    """G for _ik_kernels.solve, flat float64: n, nj, k, len(S), then path (k, as floats), P (nj × 28), BT (2 × 4 × 4),
+    L (n × 4), S, each row-major (one array argument: numba's dispatch costs ~0.4 µs per array)."""
+    head = np.array([L.shape[0], P.shape[0], path.shape[0], S.shape[0]], dtype=np.float64)
+    return np.concatenate([head, path.astype(np.float64), P.ravel(), BT.ravel(), L.ravel(), S])
 
 
 START_TABLE = 32  # entries of a robot's start table (home and 31 drawn ones)
@@ -333,7 +345,7 @@ def ik(
                 return closed
     out = np.empty(n + _ik_kernels.NI)
     if not bad:
-        bad = _ik_kernels.solve(p.P, p.path, p.BT, p.L, T, p.S_cold if q0 is None else p.S, qa, out)
+        bad = _ik_kernels.solve(p.G_cold if q0 is None else p.G, T, qa, out)
     if bad:
         if bad == _ik_kernels.BAD_TARGET:
             raise ValueError("T_target has non-finite entries")
@@ -502,7 +514,7 @@ def _fail(robot: Robot, T: Array, q: Array, p: _Plan, reason: str) -> IKResult:
     """A failed closed-form result at q (moved into the limits), with its verified residual."""
     qq = np.clip(q, np.where(np.isfinite(p.L[:, 0]), p.L[:, 0], q), np.where(np.isfinite(p.L[:, 1]), p.L[:, 1], q))
     out = np.empty(p.n + _ik_kernels.NI)
-    _ik_kernels.solve(p.P, p.path, p.BT, p.L, T, p.S_measure, np.ascontiguousarray(qq), out)
+    _ik_kernels.solve(p.G_measure, T, np.ascontiguousarray(qq), out)
     label = ik_analytic.label(robot, qq) if robot.within_limits(qq) else ""
     return IKResult(qq, False, out[p.n], out[p.n + 1], 0, 0, reason, config=label, method="closed form")
 
