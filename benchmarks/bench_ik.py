@@ -1,8 +1,9 @@
 """IK benchmark: verified success rate, single-solve times (cold and warm) and batch throughput per robot.
 
 For each robot, N random reachable targets T = fk(q_true) with q_true uniform inside the joint limits:
-- cold: ik(robot, T) with q0=None, one call per target: median, mean, p95, p99, max, and the p99 of its CPU time
-  (time.thread_time; on a loaded machine the wall tail is mostly waiting for a core) and of its LM iterations;
+- cold: ik(robot, T) with q0=None, one call per target (--best-of k: the fastest of k): median, mean, p95, p99, max,
+  and the p99 of its CPU time (time.thread_time; on a loaded machine the wall tail is mostly waiting for a core) and
+  of its LM iterations;
 - warm: q0 = q_true + noise (0.05 rad on revolute joints, 0.005 m on prismatic ones), moved into the limits;
 - solved: ik on a target its q0 already meets (0 iterations): the per-call overhead around the compiled kernel, µs;
 - batch: ik(robot, T_all) on the (N, 4, 4) stack, cold and warm (median of three runs); '1 thr/s' is the cold batch
@@ -13,7 +14,7 @@ Success is re-verified here, independently of the solver: fk at the returned q, 
 
 Robots come from robots/<name>.yaml.
 
-    python benchmarks/bench_ik.py [-n 1000] [--tol 1e-9] [--robots puma560 panda ...]
+    python benchmarks/bench_ik.py [-n 1000] [--tol 1e-9] [--robots puma560 panda ...] [--best-of 3]
 """
 
 from __future__ import annotations
@@ -65,22 +66,25 @@ def verified(robot: Robot, q: np.ndarray, T: np.ndarray, tol: float) -> np.ndarr
 
 
 def single(
-    robot: Robot, T: np.ndarray, Q0: np.ndarray | None, tol: float
+    robot: Robot, T: np.ndarray, Q0: np.ndarray | None, tol: float, best_of: int = 1
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(wall times [s], CPU times [s] (time.thread_time: what the solve cost, without the waits for a core that a
-    shared machine adds to the wall tail), LM iterations (N,), q (N, n), claimed successes (N,))."""
-    times = np.empty(len(T))
-    cpu = np.empty(len(T))
+    shared machine adds to the wall tail), LM iterations (N,), q (N, n), claimed successes (N,)). best_of > 1: each
+    target is solved that many times in a row (the same deterministic work) and its smallest times are kept, which
+    removes most of a loaded machine's scheduling noise from the tail (the repeats find the target in the cache)."""
+    times = np.full(len(T), np.inf)
+    cpu = np.full(len(T), np.inf)
     iters = np.empty(len(T))
     q = np.empty((len(T), robot.n))
     claimed = np.empty(len(T), dtype=bool)
     for i in range(len(T)):
         q0 = None if Q0 is None else Q0[i]
-        c0 = time.thread_time()
-        t0 = time.perf_counter()
-        res = ik(robot, T[i], q0=q0, tol=tol)
-        times[i] = time.perf_counter() - t0
-        cpu[i] = time.thread_time() - c0
+        for _ in range(best_of):
+            c0 = time.thread_time()
+            t0 = time.perf_counter()
+            res = ik(robot, T[i], q0=q0, tol=tol)
+            times[i] = min(times[i], time.perf_counter() - t0)
+            cpu[i] = min(cpu[i], time.thread_time() - c0)
         assert isinstance(res, IKResult)
         q[i], claimed[i], iters[i] = res.q, res.success, res.iterations
     return times, cpu, iters, q, claimed
@@ -133,9 +137,12 @@ def main() -> None:
     ap.add_argument("--tol", type=float, default=1e-9)
     ap.add_argument("--robots", nargs="*", default=list(DEFAULT_ROBOTS))
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--best-of", type=int, default=1, help="cold solves per target, the fastest kept (see single)")
     args = ap.parse_args()
     N, tol = args.n, args.tol
-    print(f"{N} random reachable targets per robot, tol {tol:g} (verified); times in ms; load {os.getloadavg()[0]:.2f}")
+    best = f"; cold times the fastest of {args.best_of} solves per target" if args.best_of > 1 else ""
+    load_now = os.getloadavg()[0]
+    print(f"{N} random reachable targets per robot, tol {tol:g} (verified); times in ms{best}; load {load_now:.2f}")
     print("('!' after a path time: no 5 cm line from the first 10 targets solved; the time is of a path that stops)")
     head = (
         f"{'robot':<18}{'mask':<8}{'cold ok':>9}{'warm ok':>9}{'cold med':>10}{'cold mean':>10}{'cold p95':>10}"
@@ -153,7 +160,7 @@ def main() -> None:
         Q0 = np.clip(q_true + noise, robot.qlim[:, 0], robot.qlim[:, 1])
         ik(robot, T[0])  # compile / load the kernels
         ik_batch(robot, T[:4])
-        tc, uc, ic, qc, cc = single(robot, T, None, tol)
+        tc, uc, ic, qc, cc = single(robot, T, None, tol, args.best_of)
         tw, _, _, qw, cw = single(robot, T, Q0, tol)
         t_solved = solved_us(robot, T, q_true, tol)
         t_path, path_ok = path_ms(robot, T, q_true, tol)
