@@ -181,6 +181,7 @@ class _Plan(NamedTuple):
     rows: int  # the rows _ik_closed_kernels.closed_form needs for every solution
     every: NDArray[np.bool_]  # ik_analytic.allowed(robot, None): every configuration
     labels: tuple[str, ...]  # ik_analytic.labels(robot): the label of each configuration code
+    no_rows: SolutionRows  # an empty one: ik_solutions' outside_limits when no root breaks a limit (most targets)
 
 
 def _mask_key(robot: Robot, mask: ArrayLike | None) -> tuple[float, ...] | None:
@@ -227,9 +228,9 @@ def _make_plan(
     none = (np.empty(0), np.empty(0, np.int64), 0)
     F, Ix, rows = ik_analytic.kernel_pack(robot, head, S_polish, L) if closed else none
     every, labels = ik_analytic.allowed(robot, None), ik_analytic.labels(robot)
-    return _Plan(
-        robot.n, P, path, BT, L, cold, w, S, S_cold, S_polish, G, G_cold, G_measure, closed, F, Ix, rows, every, labels
-    )
+    no_rows = SolutionRows(np.empty((0, robot.n + 7)), 0, 0, robot.n, labels, robot)
+    closed_form = (closed, F, Ix, rows, every, labels, no_rows)
+    return _Plan(robot.n, P, path, BT, L, cold, w, S, S_cold, S_polish, G, G_cold, G_measure, *closed_form)
 
 
 def _pack_single(P: Array, path: NDArray[np.int64], BT: Array, L: Array, S: Array) -> Array:
@@ -261,7 +262,7 @@ def _start_table(robot: Robot) -> Array:
 
 def _plan(robot: Robot, mask: ArrayLike | None, tol: float, max_iter: int, restarts: int, seed: int) -> _Plan:
     """The validated, packed parameters of a solve (cached per robot, mask and settings)."""
-    key = _mask_key(robot, mask)
+    key = None if mask is None else _mask_key(robot, mask)
     try:
         return _plan_cached(robot, key, tol, max_iter, restarts, seed)
     except TypeError:  # an unhashable setting (a 0-d array as tol, say): build it without the cache
@@ -573,11 +574,12 @@ def _all_closed_form(robot: Robot, T: Array, ref: Array, p: _Plan, cap: int) -> 
     k_in, k_out, flags = _ik_closed_kernels.closed_form(p.F, p.Ix, p.every, T, ref, _ik_closed_kernels.ALL, out)
     if k_in < 0:
         raise ValueError("T_target has non-finite entries") if k_in == -_ik_kernels.BAD_TARGET else _bad_ref(robot, ref)
-    names = p.labels
-    inside = SolutionRows(out[: min(k_in, cap)], n, names)
-    outside = SolutionRows(out[k_in : k_in + k_out], n, names, robot)
+    # the Python objects here cost about a third of the call (docs/benchmarks.md): the rows are not sliced, an empty
+    # outside_limits is the plan's, the warnings are looked up only where a singular flag is set
+    inside = SolutionRows(out, 0, min(k_in, cap), n, p.labels)
+    outside = SolutionRows(out, k_in, k_in + k_out, n, p.labels, robot) if k_out else p.no_rows
     beyond = not k_in and not k_out and bool(flags & ik_analytic.K.FLAG_BEYOND)
-    kinds, warnings = ik_analytic.flag_warnings(flags)
+    kinds, warnings = ik_analytic.flag_warnings(flags) if flags & ik_analytic.SINGULAR else ((), ())
     return IKSolutions(inside, outside, warnings, "closed form", beyond, kinds)
 
 

@@ -41,16 +41,21 @@ class Solution:
 
 
 class SolutionRows(Sequence[Solution]):
-    """Solutions read from the rows of _ik_closed_kernels.closed_form (mode ALL), each built on first access: rows
-    (k, n + 7) (q, position error, rotation error, configuration code, distance, then outside the limits the joint
-    that breaks one, its value and the limit). The solve is complete and verified before this exists; only the
-    Python objects wait, because on a slow machine one costs about as much as a tenth of the solve
-    (docs/benchmarks.md). .q is the (k, n) array of their joint values [rad | m] without building any."""
+    """Solutions read from rows lo … hi-1 of _ik_closed_kernels.closed_form's output (mode ALL), each built on first
+    access: out (rows, n + 7) (q, position error, rotation error, configuration code, distance, then outside the
+    limits the joint that breaks one, its value and the limit). The solve is complete and verified before this
+    exists; only the Python objects wait, because on a slow machine one costs about as much as a tenth of the solve
+    (docs/benchmarks.md); the rows are not even sliced out until read. .q is the (k, n) array of their joint values
+    [rad | m] without building any."""
 
-    __slots__ = ("_built", "_n", "_names", "_robot", "_rows")
+    __slots__ = ("_built", "_hi", "_lo", "_n", "_names", "_robot", "_rows")
 
-    def __init__(self, rows: Array, n: int, names: tuple[str, ...], robot: Robot | None = None) -> None:
-        self._rows = rows
+    def __init__(
+        self, out: Array, lo: int, hi: int, n: int, names: tuple[str, ...], robot: Robot | None = None
+    ) -> None:
+        self._rows = out
+        self._lo = lo
+        self._hi = hi
         self._n = n
         self._names = names
         self._robot = robot  # given: the rows break a limit, named in Solution.limit
@@ -59,10 +64,10 @@ class SolutionRows(Sequence[Solution]):
     @property
     def q(self) -> Array:
         """(k, n) the solutions' joint values [rad | m]."""
-        return self._rows[:, : self._n]
+        return self._rows[self._lo : self._hi, : self._n]
 
     def __len__(self) -> int:
-        return len(self._rows)
+        return self._hi - self._lo
 
     @overload
     def __getitem__(self, i: int) -> Solution: ...
@@ -73,13 +78,14 @@ class SolutionRows(Sequence[Solution]):
             return tuple(self[j] for j in range(*i.indices(len(self))))
         built = self._built
         if built is None:
-            built = self._built = [None] * len(self._rows)
+            built = self._built = [None] * (self._hi - self._lo)
         s = built[i]  # raises the IndexError that ends iteration
         if s is None:
             n = self._n
-            pe, re, code, _, j, x, bound = self._rows[i, n:].tolist()
+            r = self._lo + (i if i >= 0 else i + len(built))
+            pe, re, code, _, j, x, bound = self._rows[r, n:].tolist()
             why = "" if self._robot is None else limit_text(self._robot, int(j), x, bound)
-            s = built[i] = Solution(self._rows[i, :n], self._names[int(code)], pe, re, why)
+            s = built[i] = Solution(self._rows[r, :n], self._names[int(code)], pe, re, why)
         return s
 
 
@@ -308,13 +314,13 @@ _FLAG_TEXT = (
     (K.FLAG_WRIST, "wrist", "wrist singular (axis 6 along axis 4): q4 taken from the reference, q4 + q6 fixed"),
     (K.FLAG_ELBOW, "elbow", "elbow singular (the arm stretched or folded): one elbow solution"),
 )
-_SINGULAR = K.FLAG_SHOULDER | K.FLAG_WRIST | K.FLAG_ELBOW
+SINGULAR = K.FLAG_SHOULDER | K.FLAG_WRIST | K.FLAG_ELBOW  # the flags flag_warnings names
 
 
 @lru_cache(maxsize=64)
 def flag_warnings(flags: int) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(kinds ('shoulder', 'wrist', 'elbow'), their warnings) of the singular poses in the kernel's flags."""
-    if not flags & _SINGULAR:  # the usual case, at once
+    if not flags & SINGULAR:  # the usual case, at once
         return (), ()
     met = [(kind, text) for bit, kind, text in _FLAG_TEXT if flags & bit]
     return tuple(k for k, _ in met), tuple(t for _, t in met)

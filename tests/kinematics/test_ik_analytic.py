@@ -326,6 +326,28 @@ def test_outside_limits_rows_name_the_joint_like_limit_reason() -> None:
         assert s.limit == limit_reason(r, s.q) and s.limit.startswith("q1 at ")
 
 
+def test_inside_and_outside_rows_read_their_own_part_of_the_output() -> None:
+    # Both sequences read one kernel output in place (SolutionRows(out, lo, hi, ...)): each sees only its rows, in
+    # order, from either end; with no root outside the limits, outside_limits is empty and still has its .q.
+    r = robot("puma560.yaml")
+    T = fk(r, np.radians([20.0, -30.0, 40.0, 25.0, 35.0, -50.0]))  # both inside and outside rows
+    sols = ik_solutions(r, T)
+    inside, outside = sols.solutions, sols.outside_limits
+    assert isinstance(inside, SolutionRows) and isinstance(outside, SolutionRows)
+    assert len(inside) >= 1 and len(outside) >= 1
+    assert inside.q.shape == (len(inside), 6) and outside.q.shape == (len(outside), 6)
+    assert all(r.within_limits(s.q) for s in inside) and not any(r.within_limits(s.q) for s in outside)
+    assert all(s.limit == "" for s in inside) and all(s.limit for s in outside)
+    assert inside[-1] is inside[len(inside) - 1] and outside[-1] is outside[len(outside) - 1]
+    assert np.array_equal(outside.q, [s.q for s in outside])
+    with pytest.raises(IndexError):
+        outside[len(outside)]
+    wide = with_limits(r, [(-180, 180)] * 6)
+    none_out = ik_solutions(wide, fk(wide, np.radians([20.0, -30.0, 40.0, 25.0, 35.0, -50.0]))).outside_limits
+    assert isinstance(none_out, SolutionRows) and len(none_out) == 0 and list(none_out) == []
+    assert none_out.q.shape == (0, 6)
+
+
 def test_read_only_and_non_finite_inputs() -> None:
     r = robot("puma560.yaml")
     q = np.radians([20.0, -30.0, 40.0, 25.0, 35.0, -50.0])
