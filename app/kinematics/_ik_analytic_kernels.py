@@ -20,6 +20,13 @@ of these larger helpers into solve_all cost more than it saved. Measured with be
 (2026-12-17, empty cache, CPU seconds on a shared 2-core machine): 99.5 s to compile solve_all with every helper
 inlined, 61.7 s without inlining _spherical / _parallel / _cartesian, 40.5 s with no inlining at all; a warm call on
 the Puma took 23.8, 23.7 and 13.5 µs (median of 2,000).
+
+Scratch: numba allocates every np.empty of a kernel on the heap (~75-160 ns each here, with its release), and one
+ik_solutions call made ~45 of them. So the root finders write into a workspace the caller allocates once: ws
+(WS + k + 1, 4, 4) for a path of k joints, blocks 0 … WS-1 the finders' 4 × 4 matrices and rows of four (vectors of
+2 or 3), then fk's frames (_kernels.fk_resume's W); vs (NV, 16), rows for longer vectors (q, fk's qv (k + 1,), the
+error e; a closed form has k = n <= 6). The values computed are the same operations in the same order as with
+fresh arrays (the same bits); solve_all allocates a workspace for its callers.
 """
 
 from __future__ import annotations
@@ -36,6 +43,8 @@ SPHERICAL = 1
 PARALLEL = 2
 CARTESIAN = 3
 MAX_ROOTS = 8
+WS = 11  # workspace blocks of the root finders (module docstring); fk's frames follow
+NV = 6  # rows of the vector workspace vs
 
 CODE_SHOULDER = 4  # configuration bits: righty (front)
 CODE_ELBOW = 2  # elbow up
@@ -170,9 +179,10 @@ def _elbow(Kc, x, v_b):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _wrist(Q, K45, K56, v4_ref, r2, out):  # pragma: no cover - compiled
-    """Rz(v4) · K45 · Rz(v5) · K56 · Rz(v6) = Q (rotations; Q (3+, 3+)): rows (v4, v5, v6, bend) into out (2, 4),
-    bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend; returns (count, flags). Paden–Kahan
+def _wrist(Q, K45, K56, v4_ref, r2, out, M, N, Z):  # pragma: no cover - compiled
+    """Rz(v4) · K45 · Rz(v5) · K56 · Rz(v6) = Q (rotations; Q (3+, 3+)): rows (v4, v5, v6, bend) into out (2+, 4),
+    bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend; returns (count, flags). M, N, Z (4, 4)
+    scratch. Paden–Kahan
     subproblem 2 for axis 6's direction, then v6 (Murray, Li & Sastry, A Mathematical Introduction to Robotic
     Manipulation, 1994, sec. 3.3)."""
     u0, u1, u2, m0, m1, m2, um = _axes(K45, K56)
@@ -184,9 +194,9 @@ def _wrist(Q, K45, K56, v4_ref, r2, out):  # pragma: no cover - compiled
     if k <= 0:
         return 0, flags
     gxy = math.sqrt(g0 * g0 + g1 * g1)
-    M = np.empty((4, 4))
-    N = np.empty((4, 4))
-    Z = np.zeros((4, 4))
+    for a in range(4):
+        for b in range(4):
+            Z[a, b] = 0.0
     for j in range(k):
         v5 = r2[j]
         h0, h1, bend = _bend(K45, K56, v5)
@@ -255,12 +265,10 @@ def _wrist_target(F, Tt, E, Q):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _centres(G, vec, Tt, w1, x):  # pragma: no cover - compiled
-    """w1 (3,) <- the wrist centre of target Tt in joint 1's frame before its motion; x (3,) <- the wrist centre in
-    joint 3's moving frame (a constant of the arm): _spherical's points."""
-    y6 = np.empty(3)
+def _centres(G, vec, Tt, w1, x, y6, W):  # pragma: no cover - compiled
+    """w1 (3+,) <- the wrist centre of target Tt in joint 1's frame before its motion; x (3+,) <- the wrist centre in
+    joint 3's moving frame (a constant of the arm): _spherical's points. y6, W (3+,) scratch."""
     _inv_apply(G[6], vec[3:6], y6)  # the wrist centre in the tool frame
-    W = np.empty(3)
     for r in range(3):
         W[r] = Tt[r, 0] * y6[0] + Tt[r, 1] * y6[1] + Tt[r, 2] * y6[2] + Tt[r, 3]
     _inv_apply(G[0], W, w1)
@@ -280,15 +288,16 @@ def _shoulder(vec, w1, v1):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _spherical(G, vec, add, Tt, qref, V, code):  # pragma: no cover - compiled
-    """All (v1 … v6) of a spherical-wrist arm into V (MAX_ROOTS, 6) and their configurations into code (MAX_ROOTS,)
+def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
+    """All (v1 … v6) of a spherical-wrist arm into V[:, 0:6] (MAX_ROOTS, 9+) and their configurations into V[:, 8]
     (CODE_*: see ik_geometry.Config for the signs); returns (count, flags). vec[6] = σ, vec[7:9] the front direction
-    (xy in joint 1's moving frame)."""
+    (xy in joint 1's moving frame). ws: the workspace (module docstring)."""
     flags = 0
     E = G[6]
-    w1 = np.empty(3)
-    x = np.empty(3)
-    _centres(G, vec, Tt, w1, x)
+    w1, x, r2, v1s = ws[0, 0], ws[0, 1], ws[0, 2], ws[0, 3]  # rows of four: points and root pairs
+    y, z = ws[1, 0], ws[1, 1]
+    pair, trip, F, H, Q = ws[2], ws[3], ws[4], ws[5], ws[6]  # 4 × 4 blocks
+    _centres(G, vec, Tt, w1, x, ws[1, 2], ws[1, 3])
     K12 = G[1]
     K23 = G[2]
     # axes 2 ∥ 3: W's coordinate along axis 2 is fixed, k = z of K23 · Rz(v3) · x
@@ -299,8 +308,6 @@ def _spherical(G, vec, add, Tt, qref, V, code):  # pragma: no cover - compiled
     A = n0 * w1[0] + n1 * w1[1]
     B = n0 * w1[1] - n1 * w1[0]
     C = kz + n0 * K12[0, 3] + n1 * K12[1, 3] + n2 * K12[2, 3] - n2 * w1[2]
-    r2 = np.empty(2)
-    v1s = np.empty(2)
     k1, f = _roots(A, B, C, r2)
     flags |= f
     if k1 == -1:
@@ -310,13 +317,6 @@ def _spherical(G, vec, add, Tt, qref, V, code):  # pragma: no cover - compiled
     for j in range(max(k1, 0)):
         v1s[j] = r2[j]
     count = 0
-    y = np.empty(3)
-    z = np.empty(3)
-    pair = np.empty((2, 3))
-    trip = np.empty((2, 4))
-    F = np.empty((4, 4))
-    H = np.empty((4, 4))
-    Q = np.empty((3, 3))
     for i1 in range(max(k1, 0)):
         v1 = v1s[i1]
         z[0], z[1], shoulder = _shoulder(vec, w1, v1)
@@ -335,7 +335,7 @@ def _spherical(G, vec, add, Tt, qref, V, code):  # pragma: no cover - compiled
             _mrz(H, v3, F)
             _mm(F, G[3], H)  # joint 4's frame before its motion, in the world
             _wrist_target(H, Tt, E, Q)
-            k3, f = _wrist(Q, G[4], G[5], qref[3] + add[3], r2, trip)
+            k3, f = _wrist(Q, G[4], G[5], qref[3] + add[3], r2, trip, ws[7], ws[8], ws[9])
             flags |= f
             for i3 in range(k3):
                 V[count, 0] = v1
@@ -344,24 +344,28 @@ def _spherical(G, vec, add, Tt, qref, V, code):  # pragma: no cover - compiled
                 V[count, 3] = trip[i3, 0]
                 V[count, 4] = trip[i3, 1]
                 V[count, 5] = trip[i3, 2]
-                code[count] = (CODE_SHOULDER if shoulder else 0) + (CODE_ELBOW if elbow else 0)
-                code[count] += CODE_WRIST if trip[i3, 3] * vec[9] >= 0.0 else 0
-                code[count] += CODE_BEND if trip[i3, 3] >= 0.0 else 0
+                c = (CODE_SHOULDER if shoulder else 0) + (CODE_ELBOW if elbow else 0)
+                c += CODE_WRIST if trip[i3, 3] * vec[9] >= 0.0 else 0
+                c += CODE_BEND if trip[i3, 3] >= 0.0 else 0
+                V[count, 8] = c
                 count += 1
     return count, flags
 
 
 @njit(cache=True)
-def _parallel(G, idx, vec, add, Tt, V, code, P, path, BT):  # pragma: no cover - compiled
-    """All v of a parallel-axis arm (planar 2R / 3R, SCARA) into V (MAX_ROOTS, n), CODE_WRIST in code where righty
-    (vec[6]: the sign that turns the 2R's cross product into world terms); returns (count, flags)."""
+def _parallel(G, idx, vec, add, Tt, V, P, path, BT, ws, vs):  # pragma: no cover - compiled
+    """All v of a parallel-axis arm (planar 2R / 3R, SCARA) into V[:, 0:n] (MAX_ROOTS, n + 3+), CODE_WRIST in
+    V[:, n + 2] where righty (vec[6]: the sign that turns the 2R's cross product into world terms); returns (count,
+    flags). ws, vs: the workspace (module docstring)."""
     n = add.shape[0]
     nr = G.shape[0] - 1
     ip = idx[nr]
     flags = 0
     D0 = G[0]
     D1 = G[1]
-    org = np.empty(3)
+    org, y, x, r2 = ws[0, 0], ws[0, 1], ws[0, 2], ws[0, 3]
+    pair, F, H, T = ws[2], ws[4], ws[5], ws[6]
+    v, q = vs[3], vs[4]
     if nr == 3:
         # the origin of the last revolute joint's frame: org = p_t − R_t · D_3.Rᵀ · D_3.p
         D3 = G[3]
@@ -374,22 +378,15 @@ def _parallel(G, idx, vec, add, Tt, V, code, P, path, BT):  # pragma: no cover -
     else:
         for r in range(3):
             org[r] = Tt[r, 3]
-    y = np.empty(3)
     _inv_apply(D0, org, y)
-    x = np.empty(3)
     for r in range(3):
         x[r] = G[2, r, 3]
-    r2 = np.empty(2)
-    pair = np.empty((2, 3))
     k, f = _planar(D1, x, y, r2, pair)
     flags |= f
-    F = np.empty((4, 4))
-    H = np.empty((4, 4))
-    q = np.empty(n)
-    T = np.empty((3, 4))
     count = 0
     for j in range(k):
-        v = np.zeros(n)
+        for a in range(n):
+            v[a] = 0.0
         v[idx[0]] = pair[j, 0]
         v[idx[1]] = pair[j, 1]
         if nr == 3:
@@ -423,36 +420,33 @@ def _parallel(G, idx, vec, add, Tt, V, code, P, path, BT):  # pragma: no cover -
             v[ip] = ((Tt[0, 3] - d0) * e0 + (Tt[1, 3] - d1) * e1 + (Tt[2, 3] - d2) * e2) / ee
         for a in range(n):
             V[count, a] = v[a]
-        code[count] = CODE_WRIST if pair[j, 2] * vec[6] >= 0.0 else 0
+        V[count, n + 2] = CODE_WRIST if pair[j, 2] * vec[6] >= 0.0 else 0
         count += 1
     return count, flags
 
 
 @njit(cache=True)
-def _cartesian(G, vec, add, Tt, qref, V, code, P, path, BT):  # pragma: no cover - compiled
-    """All v of a Cartesian arm (PPP + 1 or 3 revolute joints) into V (MAX_ROOTS, n), CODE_WRIST in code where the
-    wrist is not flipped (three revolute joints; vec[9] as for a spherical wrist); returns (count, flags)."""
+def _cartesian(G, vec, add, Tt, qref, V, P, path, BT, ws, vs):  # pragma: no cover - compiled
+    """All v of a Cartesian arm (PPP + 1 or 3 revolute joints) into V[:, 0:n] (MAX_ROOTS, n + 3+), CODE_WRIST in
+    V[:, n + 2] where the wrist is not flipped (three revolute joints; vec[9] as for a spherical wrist); returns
+    (count, flags). ws, vs: the workspace (module docstring)."""
     n = add.shape[0]
     flags = 0
-    F = np.eye(4)
-    H = np.empty((4, 4))
+    p0, r2, q = ws[0, 0], ws[0, 2], vs[3]
+    T, wr, F, H, Q, D = ws[2], ws[3], ws[4], ws[5], ws[6], ws[10]
+    for a in range(4):
+        for b in range(4):
+            F[a, b] = 1.0 if a == b else 0.0
     for j in range(4):
         _mm(F, G[j], H)
         F[:, :] = H
     # F: joint 4's frame before its motion (prismatic joints at v = 0; they do not rotate it)
-    Q = np.empty((3, 3))
     _wrist_target(F, Tt, G[n], Q)
-    wr = np.empty((2, 4))
-    r2 = np.empty(2)
     if n == 4:
         k = 1
         wr[0, 0] = math.atan2(Q[1, 0], Q[0, 0])
     else:
-        k, flags = _wrist(Q, G[4], G[5], qref[3] + add[3], r2, wr)
-    q = np.empty(n)
-    T = np.empty((3, 4))
-    D = np.empty((3, 3))
-    p0 = np.empty(3)
+        k, flags = _wrist(Q, G[4], G[5], qref[3] + add[3], r2, wr, ws[7], ws[8], ws[9])
     count = 0
     for j in range(k):
         for a in range(3, n):
@@ -495,7 +489,7 @@ def _cartesian(G, vec, add, Tt, qref, V, code, P, path, BT):  # pragma: no cover
             V[count, c] = dc / det
         for a in range(3, n):
             V[count, a] = wr[j, a - 3]
-        code[count] = CODE_WRIST if (n == 6 and wr[j, 3] * vec[9] >= 0.0) else 0
+        V[count, n + 2] = CODE_WRIST if (n == 6 and wr[j, 3] * vec[9] >= 0.0) else 0
         count += 1
     return count, flags
 
@@ -505,24 +499,32 @@ def solve_all(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out
     """Every closed-form root of target Tt (4, 4) into out (MAX_ROOTS, n + 3): q (n,) [rad | m] (revolute values in
     (-π, π]), position error [m], rotation error [rad] over the rows of w (6,), the configuration code (CODE_* bits).
     qref (n,) fixes a free joint at a singular pose. verify False leaves the errors at 0 (a caller that verifies only
-    the root it picks saves an fk a root). Returns (count, flags)."""
+    the root it picks saves an fk a root). Returns (count, flags). roots_into with a workspace of its own."""
+    ws = np.empty((WS + path.shape[0] + 1, 4, 4))
+    vs = np.empty((NV, 16))
+    return roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out, ws, vs)
+
+
+@njit(cache=True)
+def roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out, ws, vs):  # pragma: no cover
+    """solve_all into out (MAX_ROOTS, n + 3+) with the workspace ws (WS + k + 1, 4, 4), vs (NV, 16) (module
+    docstring); out's other columns are not written. Nothing is allocated."""
     n = add.shape[0]
-    V = np.empty((MAX_ROOTS, n))
-    code = np.zeros(MAX_ROOTS, dtype=np.int64)
     if kind == SPHERICAL:
-        count, flags = _spherical(G, vec, add, Tt, qref, V, code)
+        count, flags = _spherical(G, vec, add, Tt, qref, out, ws)
     elif kind == PARALLEL:
-        count, flags = _parallel(G, idx, vec, add, Tt, V, code, P, path, BT)
+        count, flags = _parallel(G, idx, vec, add, Tt, out, P, path, BT, ws, vs)
     else:
-        count, flags = _cartesian(G, vec, add, Tt, qref, V, code, P, path, BT)
-    T = np.empty((3, 4))
-    e = np.empty(6)
-    q = np.empty(n)
-    W = np.empty((path.shape[0] + 1, 3, 4))
-    qv = np.zeros(path.shape[0] + 1)
+        count, flags = _cartesian(G, vec, add, Tt, qref, out, P, path, BT, ws, vs)
+    T = ws[0]
+    e = vs[0]
+    q = vs[1]
+    qv = vs[2]
+    qv[0] = 0.0  # fk_resume holds no frames yet
+    W = ws[WS:]
     for i in range(count):
         for a in range(n):
-            qa = V[i, a] - add[a]
+            qa = out[i, a] - add[a]
             q[a] = _wrap(qa) if rev[a] else qa
             out[i, a] = q[a]
         pe = 0.0
@@ -533,7 +535,6 @@ def solve_all(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out
             pe, re, _ = _norms(e, w)
         out[i, n] = pe
         out[i, n + 1] = re
-        out[i, n + 2] = code[i]
     return count, flags
 
 
@@ -544,9 +545,10 @@ def code_of(kind, G, idx, vec, add, Tt, q):  # pragma: no cover - compiled
     values, without solving. Equal to the code of q's root wherever no tested sign is within rounding of 0 (a
     singular pose, where the configuration is not defined)."""
     if kind == SPHERICAL:
-        w1 = np.empty(3)
-        x = np.empty(3)
-        _centres(G, vec, Tt, w1, x)
+        v = np.empty((4, 3))
+        w1 = v[0]
+        x = v[1]
+        _centres(G, vec, Tt, w1, x, v[2], v[3])
         shoulder = _shoulder(vec, w1, q[0] + add[0])[2]
         elbow = (_elbow(G[2], x, q[2] + add[2])[2] * vec[6] >= 0.0) == shoulder
         bend = _bend(G[4], G[5], q[4] + add[4])[2]

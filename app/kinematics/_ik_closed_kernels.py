@@ -108,15 +108,22 @@ def _turns(x, L, base, cnt):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _same(a, b, rev, wrap):  # pragma: no cover - compiled
-    """a, b (n,) equal within SAME on every coordinate (revolute ones modulo 2π when wrap)."""
-    for j in range(a.shape[0]):
-        d = a[j] - b[j]
-        if wrap and rev[j]:
-            d = (d + math.pi) % _TWO_PI - math.pi
-        if abs(d) > SAME:
-            return False
-    return True
+def _dup(q, buf, lo, k, rev, wrap):  # pragma: no cover - compiled
+    """Whether q (n+,) equals one of the rows buf[lo : lo + k] within SAME on each of its first n coordinates
+    (n = rev's length; revolute ones modulo 2π when wrap). One call a candidate, reading buf in place: a view of a
+    row and a call for each pair cost more than the comparison (numba counts the references of every view)."""
+    for o in range(lo, lo + k):
+        same = True
+        for j in range(rev.shape[0]):
+            d = q[j] - buf[o, j]
+            if wrap and rev[j]:
+                d = (d + math.pi) % _TWO_PI - math.pi
+            if abs(d) > SAME:
+                same = False
+                break
+        if same:
+            return True
+    return False
 
 
 @njit(cache=True)
@@ -174,6 +181,8 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     verified at tol that no representative brings inside the limits, each once (modulo 2π); flags: the roots'
     K.FLAG_* bits. k_in is -1 / -2 when Tt / ref has a non-finite entry (nothing solved). out must hold
     K.MAX_ROOTS · (the most representatives a root can have) + K.MAX_ROOTS rows (ik_analytic.kernel_pack's rows).
+    Six allocations a call (rev in _unpack, buf, the workspace ws and vs, iv, d): the root finders and fk write into
+    the workspace (_ik_analytic_kernels' module docstring), where they used to allocate ~40 arrays of their own.
     """
     bad = _finite_target(Tt, ref)
     if bad != 0:
@@ -182,19 +191,25 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     n = add.shape[0]
     tol = S[0]
     w = S[NS : NS + 6]
-    rows = np.empty((K.MAX_ROOTS, n + 3))
-    k, flags = K.solve_all(Ix[1], G, idx, vec, add, rev, P, path, BT, w, Tt, ref, False, rows)  # verified below
-    cap = out.shape[0] - K.MAX_ROOTS
-    buf = np.empty((out.shape[0], n + 7))
-    base = np.empty(n)
-    cnt = np.zeros(n, dtype=np.int64)
-    digit = np.zeros(n, dtype=np.int64)
-    q = np.empty(n)
-    T = np.empty((3, 4))
-    e = np.empty(6)
-    W = np.empty((path.shape[0] + 1, 3, 4))
-    qv = np.zeros(path.shape[0] + 1)
-    polished = np.empty(n + NI)
+    nr = out.shape[0]
+    cap = nr - K.MAX_ROOTS
+    buf = np.empty((nr + K.MAX_ROOTS, n + 7))  # candidates from 0, roots outside the limits from cap, then the roots
+    rows = buf[nr:]
+    ws = np.empty((K.WS + path.shape[0] + 1, 4, 4))
+    vs = np.empty((K.NV, 16))
+    k, flags = K.roots_into(Ix[1], G, idx, vec, add, rev, P, path, BT, w, Tt, ref, False, rows, ws, vs)  # checked below
+    T = ws[0]  # the root finders' workspace is free again
+    e = vs[0]
+    q = vs[1]
+    qv = vs[2]
+    qv[0] = 0.0  # fk_resume holds no frames yet
+    base = vs[3]
+    polished = vs[4]  # n + NI <= 11 entries
+    W = ws[K.WS :]
+    iv = np.empty((3, nr), dtype=np.int64)
+    cnt = iv[0]
+    digit = iv[1]
+    order = iv[2]
     k_in = 0
     k_out = 0
     for i in range(k):
@@ -202,15 +217,11 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
         total = _turns(root[:n], L, base, cnt)
         if total == 0:
             root[n], root[n + 1] = _residual(P, path, BT, Tt, w, root[:n], W, qv, T, e)
-            if root[n] <= tol and root[n + 1] <= tol:
-                dup = False
-                for o in range(k_out):
-                    dup = dup or _same(root[:n], buf[cap + o, :n], rev, True)
-                if not dup:
-                    for a in range(n + 3):
-                        buf[cap + k_out, a] = root[a]
-                    _limit_break(root, L, buf[cap + k_out, n + 4 :])
-                    k_out += 1
+            if root[n] <= tol and root[n + 1] <= tol and not _dup(root, buf, cap, k_out, rev, True):
+                for a in range(n + 3):
+                    buf[cap + k_out, a] = root[a]
+                _limit_break(root, L, buf[cap + k_out, n + 4 :])
+                k_out += 1
             continue
         for a in range(n):
             digit[a] = 0
@@ -236,12 +247,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
                     break
                 digit[a] = 0
                 a -= 1
-            if not ok or k_in >= cap:
-                continue
-            dup = False
-            for o in range(k_in):
-                dup = dup or _same(q, buf[o, :n], rev, False)
-            if dup:
+            if not ok or k_in >= cap or _dup(q, buf, 0, k_in, rev, False):
                 continue
             for a in range(n):
                 buf[k_in, a] = q[a]
@@ -257,7 +263,6 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
             s += (buf[r, a] - ref[a]) ** 2
         buf[r, n + 3] = math.sqrt(s)
         d[i] = buf[r, n + 3]
-    order = np.empty(k_in + k_out, dtype=np.int64)
     _order(d[:k_in], k_in, order[:k_in])
     _order(d[k_in:], k_out, order[k_in:])
     for i in range(k_in + k_out):
