@@ -43,7 +43,7 @@ def exercise() -> None:
     ik(robot, np.stack([T] * 2), mask=mask)  # the batch kernel
     ik(robot, T, mask=mask, method="numerical")  # Levenberg–Marquardt alone, as on a robot without a closed form
     far = T.copy()
-    far[:3, 3] = (3.0, 0.0, 0.0)  # beyond the 2 m arm's reach: the closed form's failure path (its roots, nearest_inside)
+    far[:3, 3] = (3.0, 0.0, 0.0)  # beyond the 2 m arm's reach: the closed form's failure path (roots, nearest_inside)
     ik(robot, far, mask=mask)
     cartesian_path(robot, np.stack([T] * 2), q, mask=mask)  # the path kernel
     # the dynamics kernels, on the same arm with a mass per link: single and batch

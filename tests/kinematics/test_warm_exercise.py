@@ -43,7 +43,7 @@ def calls(monkeypatch: pytest.MonkeyPatch) -> Iterator[set[tuple[str, tuple[Any,
 
 
 def _api(robot_file: str) -> None:
-    """What a server, a script or a command calls on one robot: FK, frames, Jacobian, every IK path, a Cartesian path."""
+    """What a server, a script or a command calls on one robot: FK, frames, Jacobian, each IK path, a Cartesian path."""
     robot = load_robot(ROBOTS / robot_file)
     q = robot.home + 0.1
     T = fk(robot, q)
