@@ -110,13 +110,9 @@ def process_cpu(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def serve(cache: Path) -> tuple[float, float, float, float]:
-    """(s to HTTP 200, s to the first slider over the websocket, the server's CPU s by then, s from moving the slider
-    to the scene following)."""
-    from app import fk, load_robot
-    from app.ui.wsclient import WireClient
-
-    t0 = time.perf_counter()
+def spawn_serve(cache: Path) -> tuple[subprocess.Popen[str], str]:
+    """`pendant serve` on the seed robots and a free port, started now: (the process, once it has printed its URL; the
+    URL). The caller stops the process."""
     proc = subprocess.Popen(
         [*PENDANT, "serve", "--port", "0", "robots"],
         cwd=ROOT,
@@ -125,17 +121,32 @@ def serve(cache: Path) -> tuple[float, float, float, float]:
         stderr=subprocess.DEVNULL,
         text=True,
     )
+    assert proc.stdout is not None
+    for line in proc.stdout:
+        m = re.search(r"serving at (http://\S+)", line)
+        if m:
+            return proc, m.group(1)
+    proc.wait(10)
+    raise RuntimeError("pendant serve printed no URL")
+
+
+def print_rows(prefix: str, rows: dict[str, dict[str, list[float]]]) -> None:
+    """One line a measure: the medians of its empty-cache and warm-cache runs [s]."""
+    for what, by in rows.items():
+        e, w = statistics.median(by["empty"]), statistics.median(by["warm"])
+        print(f"  {prefix + what:<52} {e:>12.2f} s      {w:>12.2f} s")
+
+
+def serve(cache: Path) -> tuple[float, float, float, float]:
+    """(s to HTTP 200, s to the first slider over the websocket, the server's CPU s by then, s from moving the slider
+    to the scene following)."""
+    from app import fk, load_robot
+    from app.ui.wsclient import WireClient
+
+    t0 = time.perf_counter()
+    proc, url = spawn_serve(cache)
     client = None
     try:
-        assert proc.stdout is not None
-        url = None
-        for line in proc.stdout:
-            m = re.search(r"serving at (http://\S+)", line)
-            if m:
-                url = m.group(1)
-                break
-        if url is None:
-            raise RuntimeError("pendant serve printed no URL")
         while True:
             try:
                 with urllib.request.urlopen(url, timeout=1) as r:
@@ -179,19 +190,8 @@ def chromium(cache: Path, profile: Path) -> tuple[float, float]:
     with chromium_page(profile) as page:
         page.goto("about:blank")
         t0 = time.perf_counter()
-        proc = subprocess.Popen(
-            [*PENDANT, "serve", "--port", "0", "robots"],
-            cwd=ROOT,
-            env=env_with(cache),
-            stdout=subprocess.PIPE,
-            stderr=subprocess.DEVNULL,
-            text=True,
-        )
+        proc, url = spawn_serve(cache)
         try:
-            assert proc.stdout is not None
-            url = next((m.group(1) for line in proc.stdout if (m := re.search(r"serving at (http://\S+)", line))), None)
-            if url is None:
-                raise RuntimeError("pendant serve printed no URL")
             page.goto(url, wait_until="commit")
             page.get_by_text("J1 (R, °)").wait_for(timeout=180_000)
             t_drawn = time.perf_counter() - t0
@@ -250,9 +250,7 @@ def main() -> None:
                         ("slider -> scene", m),
                     ):
                         rows.setdefault(what, {}).setdefault(label, []).append(v)
-            for what, by in rows.items():
-                e, w = statistics.median(by["empty"]), statistics.median(by["warm"])
-                print(f"  {'pendant serve: ' + what:<52} {e:>12.2f} s      {w:>12.2f} s")
+            print_rows("pendant serve: ", rows)
         if args.only in (None, "chromium"):
             drawn: dict[str, dict[str, list[float]]] = {}
             for _ in range(args.repeats):
@@ -260,9 +258,7 @@ def main() -> None:
                     d, m = chromium(cache, base / f"profile{k}{label}")
                     for what, v in (("J1 drawn", d), ("typed J1 -> drawn", m)):
                         drawn.setdefault(what, {}).setdefault(label, []).append(v)
-            for what, by in drawn.items():
-                e, w = statistics.median(by["empty"]), statistics.median(by["warm"])
-                print(f"  {'Chromium: ' + what:<52} {e:>12.2f} s      {w:>12.2f} s")
+            print_rows("Chromium: ", drawn)
         if args.only in (None, "commands"):
             for name, argv in commands(base):
                 res: dict[str, list[tuple[float, float]]] = {"empty": [], "warm": []}

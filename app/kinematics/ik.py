@@ -262,7 +262,7 @@ def _start_table(robot: Robot) -> Array:
 
 def _plan(robot: Robot, mask: ArrayLike | None, tol: float, max_iter: int, restarts: int, seed: int) -> _Plan:
     """The validated, packed parameters of a solve (cached per robot, mask and settings)."""
-    key = None if mask is None else _mask_key(robot, mask)
+    key = _mask_key(robot, mask)
     try:
         return _plan_cached(robot, key, tol, max_iter, restarts, seed)
     except TypeError:  # an unhashable setting (a 0-d array as tol, say): build it without the cache
@@ -575,11 +575,11 @@ def _all_closed_form(robot: Robot, T: Array, ref: Array, p: _Plan, cap: int) -> 
     if k_in < 0:
         raise ValueError("T_target has non-finite entries") if k_in == -_ik_kernels.BAD_TARGET else _bad_ref(robot, ref)
     # the Python objects here cost about a third of the call (docs/benchmarks.md): the rows are not sliced, an empty
-    # outside_limits is the plan's, the warnings are looked up only where a singular flag is set
+    # outside_limits is the plan's
     inside = SolutionRows(out, 0, min(k_in, cap), n, p.labels)
     outside = SolutionRows(out, k_in, k_in + k_out, n, p.labels, robot) if k_out else p.no_rows
     beyond = not k_in and not k_out and bool(flags & ik_analytic.K.FLAG_BEYOND)
-    kinds, warnings = ik_analytic.flag_warnings(flags) if flags & ik_analytic.SINGULAR else ((), ())
+    kinds, warnings = ik_analytic.flag_warnings(flags)
     return IKSolutions(inside, outside, warnings, "closed form", beyond, kinds)
 
 

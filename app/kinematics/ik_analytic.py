@@ -314,13 +314,13 @@ _FLAG_TEXT = (
     (K.FLAG_WRIST, "wrist", "wrist singular (axis 6 along axis 4): q4 taken from the reference, q4 + q6 fixed"),
     (K.FLAG_ELBOW, "elbow", "elbow singular (the arm stretched or folded): one elbow solution"),
 )
-SINGULAR = K.FLAG_SHOULDER | K.FLAG_WRIST | K.FLAG_ELBOW  # the flags flag_warnings names
+_SINGULAR = K.FLAG_SHOULDER | K.FLAG_WRIST | K.FLAG_ELBOW
 
 
 @lru_cache(maxsize=64)
 def flag_warnings(flags: int) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(kinds ('shoulder', 'wrist', 'elbow'), their warnings) of the singular poses in the kernel's flags."""
-    if not flags & SINGULAR:  # the usual case, at once
+    if not flags & _SINGULAR:  # the usual case, at once
         return (), ()
     met = [(kind, text) for bit, kind, text in _FLAG_TEXT if flags & bit]
     return tuple(k for k, _ in met), tuple(t for _, t in met)

@@ -177,7 +177,8 @@ class SceneView:
         size = max((robot_size(r.robot) for r in scene.robots), default=1.0)
         self.size = size
         up = np.asarray(scene.up, dtype=float)
-        api.set_up_direction((float(up[0]), float(up[1]), float(up[2])))
+        up3 = (float(up[0]), float(up[1]), float(up[2]))
+        api.set_up_direction(up3)
         # sky light from the scene's up, a dim floor below: the sides of a link stay readable without an environment
         # map (server.py turns it off); intensity 3 matches the default map's brightness on the seed robots
         api.add_light_hemisphere(
@@ -185,7 +186,7 @@ class SceneView:
             sky_color=(255, 255, 255),
             ground_color=(110, 110, 120),
             intensity=3.0,
-            position=(float(up[0]), float(up[1]), float(up[2])),
+            position=up3,
         )
         self.world = api.add_frame(f"{root}/world", axes_length=0.15 * size, axes_radius=0.006 * size)
         # the floor lies across the scene's up (a Z-down walker's too) under the lowest frame, so legs hang above it

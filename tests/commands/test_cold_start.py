@@ -91,21 +91,24 @@ def _compilers(pid: int) -> list[int]:
     return out
 
 
-def _nice(pid: int) -> int | None:
-    """The process's nice value (field 19 of /proc/<pid>/stat), None once it has gone."""
+def _stat(pid: int) -> list[str] | None:
+    """Fields 3 … of /proc/<pid>/stat (after the command name), None once the process has gone."""
     try:
-        return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[16])
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     except FileNotFoundError:
         return None
 
 
+def _nice(pid: int) -> int | None:
+    """The process's nice value (field 19), None once it has gone."""
+    fields = _stat(pid)
+    return None if fields is None else int(fields[16])
+
+
 def _alive(pid: int) -> bool:
     """True while pid runs (a zombie waiting for its parent to reap it has ended)."""
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except FileNotFoundError:
-        return False
-    return state != "Z"
+    fields = _stat(pid)
+    return fields is not None and fields[0] != "Z"
 
 
 def test_a_page_served_on_an_empty_numba_cache_has_sliders_that_move_the_scene(tmp_path: Path) -> None:

@@ -42,6 +42,19 @@ def calls(monkeypatch: pytest.MonkeyPatch) -> Iterator[set[tuple[str, tuple[Any,
         yield seen
 
 
+def _exercised(calls: set[tuple[str, tuple[Any, ...]]]) -> set[tuple[str, tuple[Any, ...]]]:
+    """The calls every registered exercise makes (warm.exercise, app.collision's); calls is emptied for what follows."""
+    for exercise in list(_jit._exercises):
+        exercise()
+    exercised = set(calls)
+    calls.clear()
+    return exercised
+
+
+def _missing(calls: set[tuple[str, tuple[Any, ...]]], exercised: set[tuple[str, tuple[Any, ...]]]) -> str:
+    return "\n".join(sorted(f"{name}{sig}" for name, sig in calls - exercised))
+
+
 def _api(robot_file: str) -> None:
     """What a server, a script or a command calls on one robot: FK, frames, Jacobian, each IK path, a Cartesian path."""
     robot = load_robot(ROBOTS / robot_file)
@@ -69,20 +82,14 @@ def test_the_exercise_covers_what_the_api_passes_the_kernels(
     calls: set[tuple[str, tuple[Any, ...]]], robot_file: str
 ) -> None:
     assert app.collision.world is not None  # its exercise is registered beside warm.exercise
-    for exercise in list(_jit._exercises):
-        exercise()
-    exercised = set(calls)
-    calls.clear()
+    exercised = _exercised(calls)
     _api(robot_file)
-    missing = sorted(f"{name}{sig}" for name, sig in calls - exercised)
-    assert not missing, "\n".join(missing)
+    missing = _missing(calls, exercised)
+    assert not missing, missing
 
 
 def test_the_exercise_covers_dynamics_and_collision_calls(calls: set[tuple[str, tuple[Any, ...]]]) -> None:
-    for exercise in list(_jit._exercises):
-        exercise()
-    exercised = set(calls)
-    calls.clear()
+    exercised = _exercised(calls)
     robot = load_robot(ROBOTS / "puma560.yaml")  # has link masses
     q, Q, z = robot.home + 0.1, np.stack([robot.home, robot.home + 0.1]), np.zeros(robot.n)
     tau = rne(robot, q, z, z)
@@ -99,5 +106,5 @@ def test_the_exercise_covers_dynamics_and_collision_calls(calls: set[tuple[str, 
     app.collision.collisions(scene, qs)
     app.collision.clearance(scene, qs)
     app.collision.check_path(scene, [np.stack([q, q]) for q in qs])
-    missing = sorted(f"{name}{sig}" for name, sig in calls - exercised)
-    assert not missing, "\n".join(missing)
+    missing = _missing(calls, exercised)
+    assert not missing, missing
