@@ -67,18 +67,33 @@ class WireClient:
 
     def drag(self, name: str, wxyz: tuple[float, ...], position: tuple[float, ...]) -> None:
         """What a browser sends while the user drags a transform gizmo (start, one update, end)."""
-        owner = self.nodes.get(name, {}).get("owner", "")
-        self.send({"type": "TransformControlsDragStartMessage", "name": name, "owner": owner})
+        self.drag_start(name)
+        self.drag_update(name, wxyz, position)
+        self.drag_end(name)
+
+    def drag_start(self, name: str) -> None:
+        """The press on a transform gizmo that starts a drag."""
+        self.send({"type": "TransformControlsDragStartMessage", "name": name, "owner": self._owner(name)})
+
+    def drag_update(self, name: str, wxyz: tuple[float, ...], position: tuple[float, ...]) -> None:
+        """One pose of a gizmo being dragged: wxyz (4,) and position (3,) [m], in the world frame."""
         self.send(
             {
                 "type": "TransformControlsUpdateMessage",
                 "name": name,
                 "wxyz": tuple(map(float, wxyz)),
                 "position": tuple(map(float, position)),
-                "owner": owner,
+                "owner": self._owner(name),
             }
         )
-        self.send({"type": "TransformControlsDragEndMessage", "name": name, "owner": owner})
+
+    def drag_end(self, name: str) -> None:
+        """The release that ends a drag."""
+        self.send({"type": "TransformControlsDragEndMessage", "name": name, "owner": self._owner(name)})
+
+    def _owner(self, name: str) -> str:
+        """The owner scope a scene node was created in (viser routes a node's events by it)."""
+        return str(self.nodes.get(name, {}).get("owner", ""))
 
     def click(self, uuid: str, value: Any = None) -> None:
         """A button (or button-group option) press."""

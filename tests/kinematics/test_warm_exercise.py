@@ -21,6 +21,7 @@ from app import load_robot, load_scene
 from app.kinematics import _jit, cartesian_path, fk, fk_frames, ik, ik_batch, ik_solutions, jacobian
 from app.kinematics.dynamics import accel, coriolis, fall, gravload, inertia, rne
 from app.kinematics.jacobian import task_measures
+from app.kinematics.jog import cartesian_step, follow
 from app.kinematics.poses import frame_poses
 
 ROBOTS = Path(__file__).parents[2] / "robots"
@@ -56,7 +57,8 @@ def _missing(calls: set[tuple[str, tuple[Any, ...]]], exercised: set[tuple[str, 
 
 
 def _api(robot_file: str) -> None:
-    """What a server, a script or a command calls on one robot: FK, frames, Jacobian, each IK path, a Cartesian path."""
+    """What a server, a script or a command calls on one robot: FK, frames, Jacobian, each IK path, a jog step and a
+    gizmo drag, a Cartesian path."""
     robot = load_robot(ROBOTS / robot_file)
     q = robot.home + 0.1
     T = fk(robot, q)
@@ -72,6 +74,10 @@ def _api(robot_file: str) -> None:
     far = T.copy()
     far[:3, 3] += 10.0  # beyond reach
     ik(robot, far, restarts=2)
+    follow(robot, far, q)  # a gizmo dragged beyond reach: warm from q, no restarts
+    follow(robot, T, robot.home)
+    cartesian_step(robot, q, "world", "x", 0.001)
+    cartesian_step(robot, q, "tool", "z", 0.01)
     ik_batch(robot, np.stack([T, T]))
     ik_solutions(robot, T)
     cartesian_path(robot, np.stack([T, T]), q)

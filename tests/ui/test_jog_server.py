@@ -72,6 +72,37 @@ def test_gizmo_drag_moves_robot_to_ik_solution(server: PendantServer) -> None:
     client.close()
 
 
+def test_a_new_drag_is_not_ended_by_the_last_ones_release(server: PendantServer) -> None:
+    """CI, 2026-12-17: a drag's pose was lost when the previous drag's release (handled on a worker) snapped the gizmo
+    back onto the tool after the next drag had started. Here the release is held back by a busy solver, as on a
+    loaded machine: the next drag must keep its pose and stay a drag until its own release."""
+    client, session = connect(server)
+    robot = session.snapshot.scene.robots[0].robot
+    panel = jog_panel(session)
+    client.set_gui(client.find_gui("Drag the tool"), True)
+    assert client.wait_for(lambda: "/pendant/jog/gizmo" in client.nodes)
+    T0 = fk(robot, session.state.snapshot().q[0])
+    T1 = transl(0.02, 0, 0) @ T0
+    T2 = transl(0.0, 0.03, 0) @ T0
+    panel._busy.acquire()  # a solve in progress: what arrives now waits
+    try:
+        client.drag("/pendant/jog/gizmo", tuple(matrix_to_quat(T1)), tuple(T1[:3, 3]))
+        assert wait_until(lambda: panel._release_pending)
+        client.drag_start("/pendant/jog/gizmo")
+        assert wait_until(lambda: not panel._release_pending and panel.dragging)
+        panel._place_gizmo()  # a render's snap while the drag holds the gizmo: refused
+        np.testing.assert_allclose(panel.gizmo.position, T1[:3, 3], atol=1e-12)
+    finally:
+        panel._busy.release()
+    client.drag_update("/pendant/jog/gizmo", tuple(matrix_to_quat(T2)), tuple(T2[:3, 3]))
+    assert wait_until(lambda: np.allclose(fk(robot, session.state.snapshot().q[0])[:3, 3], T2[:3, 3], atol=1e-9))
+    assert panel.dragging  # still dragging: the first drag's release was dropped by the second's start
+    np.testing.assert_allclose(panel.gizmo.position, T2[:3, 3], atol=1e-12)
+    client.drag_end("/pendant/jog/gizmo")
+    assert wait_until(lambda: not panel.dragging)
+    client.close()
+
+
 def test_typed_target_lists_solutions_and_goes(server: PendantServer) -> None:
     client, session = connect(server)
     robot = session.snapshot.scene.robots[0].robot

@@ -40,6 +40,10 @@ class JogPanel(Panel):
             return
         tr, gui = self.tr, self.gui
         self._busy = threading.Lock()
+        # the drag's flags, the snap of the gizmo onto the tool and the read of a dragged pose: a snap from a worker
+        # (a render's refresh, an earlier drag's release) must never land between viser storing the pose a browser
+        # sent and the callback reading it, nor end a drag that has started since
+        self._drag_lock = threading.Lock()
         self._last_hold = 0.0
         self.message = ""
         self.dragging = False
@@ -122,8 +126,7 @@ class JogPanel(Panel):
         if q is not None:
             if not self.session.set_q(self.index, q) and self.session.refusal:  # it would end in contact
                 self.message = "⛔ " + self.session.refusal
-                if not self.dragging:
-                    self._place_gizmo()  # put the gizmo back on the tool
+                self._place_gizmo()  # put the gizmo back on the tool
                 self.session.render()
         else:
             self.session.render()
@@ -171,28 +174,36 @@ class JogPanel(Panel):
             self.gizmo = None
 
     def _place_gizmo(self) -> None:
-        if self.gizmo is None:
-            return
-        T = fk(self.robots[self.index], self._q())
-        self.gizmo.position = T[:3, 3]
-        self.gizmo.wxyz = matrix_to_quat(T)
+        """Put the gizmo on the tool, unless a drag holds it."""
+        with self._drag_lock:
+            if self.gizmo is None or self.dragging:
+                return
+            T = fk(self.robots[self.index], self._q())
+            self.gizmo.position = T[:3, 3]
+            self.gizmo.wxyz = matrix_to_quat(T)
 
     async def _on_gizmo(self, event: viser.TransformControlsEvent) -> None:
         """Drag start / update / end of the tool gizmo (viser reports all three through on_update).
 
         An async callback runs on viser's event loop in the order the browser sent the events, so the pose is read
-        here, before a later event can change the handle; the solving happens on a worker thread.
+        here (under the drag lock, which keeps snaps out), before a later event can change the handle; the solving
+        happens on a worker thread.
         """
-        if self.gizmo is None:
+        gizmo = self.gizmo
+        if gizmo is None:
             return
-        if event.phase == "start":
-            self.dragging = True
-            return
-        if event.phase == "end":
-            self._release_pending = True
-        else:
-            pos = np.asarray(self.gizmo.position, dtype=np.float64)
-            quat = np.asarray(self.gizmo.wxyz, dtype=np.float64)
+        with self._drag_lock:
+            if event.phase == "start":
+                self.dragging = True
+                self._release_pending = False  # an earlier drag's release, not yet handled, must not end this one
+                return
+            if event.phase == "end":
+                self._release_pending = True
+                pose = None
+            else:
+                pose = np.asarray(gizmo.position, dtype=np.float64), np.asarray(gizmo.wxyz, dtype=np.float64)
+        if pose is not None:
+            pos, quat = pose
             if pos.shape != (3,) or quat.shape != (4,) or not (np.all(np.isfinite(pos)) and np.all(np.isfinite(quat))):
                 return
             if np.linalg.norm(quat) < 1e-9:
@@ -209,9 +220,11 @@ class JogPanel(Panel):
                     T, self._target_pose = self._target_pose, None
                     res = follow(self.robots[self.index], T, self._q())
                     self._apply(res.code, res.reason, res.q)
-                if self._release_pending:
-                    self._release_pending = False
-                    self.dragging = False
+                with self._drag_lock:
+                    released, self._release_pending = self._release_pending, False
+                    if released:
+                        self.dragging = False
+                if released:
                     self._place_gizmo()
             finally:
                 self._busy.release()
@@ -287,8 +300,7 @@ class JogPanel(Panel):
         if self.message:
             lines.append(self.message)
         show(self.status, "\n\n".join(lines))
-        if not self.dragging:
-            self._place_gizmo()
+        self._place_gizmo()
 
     def close(self) -> None:
         self.gizmo = None
