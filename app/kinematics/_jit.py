@@ -34,6 +34,10 @@ second copy of any formula. What happens on such a call:
 - once a kernel is compiled for every argument type seen, it puts numba's dispatcher in its place in its module, so a
   warm call costs exactly what a plain `@numba.njit` call costs.
 
+numba's cache is keyed, besides numba's own key (the kernel's bytecode, its file's time stamp), on the source files
+of every kernel it calls or inlines (`_sources_digest`): numba compiles those into the kernel, and by itself kept a
+stale copy of them when only their file changed.
+
 numba itself is imported at the first kernel call, not with the package (it costs ~0.8 s of CPU). A swapped kernel
 that meets new argument types (a read-only q, another dtype) is not compiled in the caller's thread either: numba's
 dispatcher hands such calls back to the Kernel (`_unmatched`), which treats them as a first call.
@@ -44,6 +48,7 @@ from __future__ import annotations
 import atexit
 import contextlib
 import functools
+import hashlib
 import os
 import queue
 import subprocess
@@ -129,6 +134,8 @@ class Kernel:
                     import numba
 
                     d = numba.njit(**self.options)(self.py_func)
+                    if self.options.get("cache"):
+                        d._cache = _sources_cache()(self.py_func, _sources_digest(self.py_func))
                     # numba calls this (from C) for argument types it has no overload of, and would compile them in
                     # the caller's thread: what __call__ does for a new signature happens instead (see _unmatched)
                     d._compile_for_args = self._unmatched
@@ -253,6 +260,69 @@ class _PythonModule:
         v = getattr(self._module, name)
         k = _kernel_of(v)
         return k.python if k is not None else v
+
+
+@functools.cache
+def _called_kernels(func: Callable[..., Any]) -> tuple[Kernel, ...]:
+    """The kernels func names: by name in its module, or as an attribute of a kernel module it names."""
+    names: set[str] = set()
+    codes = [func.__code__]
+    while codes:
+        code = codes.pop()
+        names.update(code.co_names)
+        codes.extend(c for c in code.co_consts if isinstance(c, types.CodeType))
+    swapped = {id(k._dispatcher): k for k in _kernels if k._dispatcher is not None}  # _kernel_of, for many values
+
+    def kernel(v: Any) -> Kernel | None:
+        return v if isinstance(v, Kernel) else swapped.get(id(v))
+
+    found: list[Kernel] = []
+    g = func.__globals__
+    for name in names:
+        v = g.get(name)
+        if isinstance(v, types.ModuleType):
+            found.extend(k for k in (kernel(getattr(v, attr, None)) for attr in names) if k is not None)
+        elif (k := kernel(v)) is not None:
+            found.append(k)
+    return tuple(found)
+
+
+def _sources_digest(func: Callable[..., Any]) -> str:
+    """sha256 over the source files of func's module and of every kernel it calls, directly or through others: the
+    code numba compiles into func (a called kernel is linked in, an inline one copied)."""
+    files: set[str] = set()
+    todo, seen = [func], set()
+    while todo:
+        f = todo.pop()
+        if f not in seen:
+            seen.add(f)
+            files.add(f.__code__.co_filename)
+            todo.extend(k.py_func for k in _called_kernels(f))
+    return hashlib.sha256("".join(_file_digest(f) for f in sorted(files)).encode()).hexdigest()
+
+
+@functools.cache
+def _file_digest(path: str) -> str:
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()
+
+
+@functools.cache
+def _sources_cache() -> type:
+    """numba's FunctionCache, keyed also on _sources_digest. numba keys a cached kernel on its own bytecode, and
+    drops a cache file's entries when that kernel's own source file changes; a kernel that calls (or inlines) a kernel
+    of another file kept the old copy of it after that file changed, e.g. after a `git pull`."""
+    from numba.core.caching import FunctionCache
+
+    class SourcesCache(FunctionCache):
+        def __init__(self, py_func: Callable[..., Any], digest: str) -> None:
+            super().__init__(py_func)
+            self._digest = digest
+
+        def _index_key(self, sig: Any, codegen: Any) -> tuple[Any, ...]:
+            return (*super()._index_key(sig, codegen), self._digest)
+
+    return SourcesCache
 
 
 def _maybe_cached(dispatcher: Any) -> bool:

@@ -245,3 +245,75 @@ def test_a_failing_compiler_process_leaves_the_compile_to_the_worker(tmp_path: P
     assert done.returncode == 0, done.stderr[-3000:]
     assert "the kernel compiler failed (exit code 3" in done.stderr, done.stderr
     assert "compiled here: 0" not in done.stdout, done.stdout
+
+
+# Two kernel modules: `top` calls a kernel of the other module and inlines another (issue #21's solver changes,
+# 2026-12-17: numba keys a cached kernel on its own file only, and closed_form kept a stale copy of _ik_kernels'
+# solver until _ik_closed_kernels.py was touched too).
+TOP = """
+from app.kinematics import _jit
+import tiny_b
+
+@_jit.njit(cache=True)
+def top(x):
+    return tiny_b.base(x) + tiny_b.lift(x)
+"""
+BASE = """
+from app.kinematics import _jit
+
+@_jit.njit(cache=True)
+def base(x):
+    return x + {called}
+
+@_jit.njit(cache=True, inline="always")
+def lift(x):
+    return {inlined} * x
+"""
+RUN_TOP = """
+import threading
+from numba import float64
+from numba.core import event
+from app.kinematics import _jit
+_jit._exercises.clear()
+import tiny_a
+
+compiles = []
+
+class Compiles(event.Listener):
+    def on_start(self, ev):
+        compiles.append(1)
+
+    def on_end(self, ev):
+        pass
+
+event.register("numba:compile", Compiles())
+tiny_a.top.dispatcher.compile((float64,))
+print(tiny_a.top.dispatcher(1.0), len(compiles))
+"""
+
+
+def test_a_kernel_is_recompiled_when_a_kernel_it_calls_changes(tmp_path: Path) -> None:
+    """The cache key covers the sources of the kernels a kernel calls or inlines, from any module: a changed callee
+    is compiled into the caller again, an unchanged set of files is loaded from the cache."""
+    (tmp_path / "tiny_a.py").write_text(TOP)
+    (tmp_path / "cache").mkdir()
+    env = {
+        **__import__("os").environ,
+        "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
+        "PYTHONPATH": f"{tmp_path}:{ROBOTS.parent}",
+    }
+
+    def run(called: float, inlined: float) -> str:
+        (tmp_path / "tiny_b.py").write_text(BASE.format(called=called, inlined=inlined))
+        done = subprocess.run(
+            [sys.executable, "-c", RUN_TOP], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+        )
+        assert done.returncode == 0, done.stderr[-3000:]
+        value, compiles = done.stdout.split()
+        return f"{float(value)} {'compiled' if int(compiles) else 'cached'}"
+
+    assert run(1.0, 0.0) == "2.0 compiled"
+    assert run(1.0, 0.0) == "2.0 cached"
+    assert run(2.0, 0.0) == "3.0 compiled"  # the called kernel changed; tiny_a.py did not
+    assert run(2.0, 1.0) == "4.0 compiled"  # the inlined one changed
+    assert run(2.0, 1.0) == "4.0 cached"
