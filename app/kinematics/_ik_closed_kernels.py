@@ -7,7 +7,8 @@ a candidate only when its verified residual is above tol, duplicates and the ord
 that fk has not verified at tol; Python only reads the rows and names them. (numba's cache keys a kernel on its own
 file only: a change to _ik_kernels' solver needs a change here too, or a cached closed_form keeps the old one;
 the polish's iterations run on _ik_kernels' merged chain, _merge, with its sliding stall
-window; the cold start's table scan bounds each entry's cost before its rotation log; `solve` takes one packed G.)
+window; the cold start's table scan bounds each entry's cost before its rotation log; `solve` takes one packed G;
+an iteration has no geodesic-acceleration probe and keeps its normal equations across a rejected step.)
 
 A robot's constants for one mask and one set of settings come as two flat arrays, F and Ix (ik_analytic.kernel_pack),
 because a warm numba call costs ~0.4 µs per array argument on the 2-core test machine (measured 2026-12-17: 2.2 µs

@@ -11,10 +11,11 @@ Per coordinate limits `L` (n, 4):
 Solve parameters `S` (NS + 6 + NT + K·(n + 12),): S[0:NS] = tol, max_iter, restarts, seed, then the six mask
 weights, then the start table: K, cold (1.0: the first attempt starts from the table entry whose pose is nearest the
 target instead of from q_start), the K starts (K·n, row-major) and their tool poses (K·12, each the top 3 × 4 of fk).
-The first _TABLE_FIRST restarts take the table's starts in order (skipping the one a cold solve began with), later
-ones are random. A plain S (NS + 6,) has no table (the closed form's polish). The start q (n,) of the first attempt
-and the reference q (n,) that revolute results are moved nearest to (modulo 2π) are separate arguments, so S is
-built once per robot, mask and settings (ik.py caches it) and never copied.
+The first _TABLE_FIRST restarts take table entries, each chosen by its pose's nearness to the target and its
+distance from the starts already tried (_next_entry), later ones are random. A plain S (NS + 6,) has no table (the
+closed form's polish). The start q (n,) of the first attempt and the reference q (n,) that revolute results are moved
+nearest to (modulo 2π) are separate arguments, so S is built once per robot, mask and settings (ik.py caches it) and
+never copied.
 Output `out` (n + NI,): the solution q (n,) then INFO: position error [m], rotation error [rad], iterations (all
 attempts), restarts used, success (1.0 / 0.0).
 """
@@ -50,9 +51,6 @@ _STALL_DROP = 0.8
 _TABLE_FIRST = 8  # restarts that take the start table's entries; later ones are uniform random starts
 _STEP_MAX = 1.0  # largest joint step of an iteration [rad | m]: a longer one is scaled down (the same direction)
 _TWO_PI = 2.0 * math.pi
-_H_PROBE = 0.1  # finite-difference step of the geodesic acceleration, in units of the LM step
-_FAST = 0.25  # an accepted step that cut the cost below this fraction counts as fast progress
-_ALPHA = 0.75  # largest accepted |acceleration| / |step| ratio (times 2), Transtrum & Sethna's suggestion
 
 
 @njit(cache=True, inline="always")
@@ -192,21 +190,26 @@ def _backsolve(M, g, fixed, x):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _normal_eq(J, e, w, A, g):  # pragma: no cover - compiled
-    """A (n, n) <- Jᵀ W J, g (n,) <- Jᵀ W e over the kept rows; returns mean(diag A)."""
+def _normal_eq(J, e, w, A, g, WJ):  # pragma: no cover - compiled
+    """A (n, n) <- Jᵀ W J, g (n,) <- Jᵀ W e over the kept rows; returns mean(diag A). WJ (6, n) scratch <- W · J.
+
+    A row the mask drops (w = 0) adds exact zeros (J and e are finite), so each sum is the one over the kept rows,
+    the same products in the same order, bit for bit; without a branch in the inner loops they compile to straight
+    code (measured 2026-12-17, 6 joints: 486 -> 421 ns, 7 joints 629 -> 526 ns)."""
     n = g.shape[0]
+    for r in range(6):
+        for i in range(n):
+            WJ[r, i] = w[r] * J[r, i]
     tr = 0.0
     for i in range(n):
         s = 0.0
         for r in range(6):
-            if w[r] != 0.0:
-                s += w[r] * J[r, i] * e[r]
+            s += WJ[r, i] * e[r]
         g[i] = s
         for j in range(i, n):
             s = 0.0
             for r in range(6):
-                if w[r] != 0.0:
-                    s += w[r] * J[r, i] * J[r, j]
+                s += WJ[r, i] * J[r, j]
             A[i, j] = s
             A[j, i] = s
         tr += A[i, i]
@@ -216,10 +219,10 @@ def _normal_eq(J, e, w, A, g):  # pragma: no cover - compiled
 @njit(cache=True, inline="always")
 def _scratch(n, k):  # pragma: no cover - compiled
     """The 2-D work arrays of _attempt, allocated once per target:
-    (T (3, 4), Tp (3, 4), J (6, n), C (k + 1, 3, 4), axes (k, 3), orig (k, 3), A (n, n), M (n, n))."""
+    (T (3, 4), WJ (6, n), J (6, n), C (k + 1, 3, 4), axes (k, 3), orig (k, 3), A (n, n), M (n, n))."""
     return (
         np.empty((3, 4)),
-        np.empty((3, 4)),
+        np.empty((6, n)),
         np.empty((6, n)),
         np.empty((k + 1, 3, 4)),
         np.empty((k, 3)),
@@ -268,19 +271,22 @@ def _pose(C, P, path, q, T, axes, orig):  # pragma: no cover - compiled
 def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # pragma: no cover - compiled
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping.
 
-    Scratch, allocated once per target: Wv (9, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
+    Scratch, allocated once per target: Wv (6, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
     _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
+
+    No geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885): its probe (one more pose, rotation log and
+    back-substitution, ~0.8 µs, in 86% of the iterations) cost about half an iteration again and saved few
+    iterations (2026-12-17, the iterations of every attempt from 40 starts on 1,000 targets, replayed with the stall
+    rule: mean / p99 per target Stanford 12.0 / 70 with it, 12.2 / 69 without, UR5 14.0 / 77 and 14.8 / 84, Panda
+    17.2 / 158 and 19.0 / 187).
     """
     n = q.shape[0]
-    T, Tp, J, C, axes, orig, A, M = Wm
-    e = Wv[5, :6]
-    en = Wv[6, :6]
-    ev = Wv[7, :6]
+    T, WJ, J, C, axes, orig, A, M = Wm
+    e = Wv[3, :6]
+    en = Wv[4, :6]
     g = Wv[0, :n]
     dq = Wv[1, :n]
     qn = Wv[2, :n]
-    acc = Wv[3, :n]
-    gv = Wv[4, :n]
     _pose(C, P, path, q, T, axes, orig)
     _log_err(Tt, T, e)
     pe, re, cost = _norms(e, w)
@@ -290,14 +296,17 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # p
     _jacobian_cols(P, path, T, axes, orig, J)
     mu = mu0
     it = 0
-    slow = True
-    ring = Wv[8, :_STALL_WINDOW]  # ring[it % _STALL_WINDOW]: the cost after iteration it (0: at the start)
+    ring = Wv[5, :_STALL_WINDOW]  # ring[it % _STALL_WINDOW]: the cost after iteration it (0: at the start)
     ring[0] = cost
+    moved = True  # the point moved since JᵀWJ and JᵀWe were formed (after a rejected step they still hold)
+    scale = 1.0
     while it < max_iter:
         it += 1
-        scale = _normal_eq(J, e, w, A, g)
-        if not scale > 0.0:
-            scale = 1.0
+        if moved:
+            scale = _normal_eq(J, e, w, A, g, WJ)
+            if not scale > 0.0:
+                scale = 1.0
+            moved = False
         lam = mu * scale
         # Active set: a coordinate at a limit whose step points outwards is held, and the step solved again, so
         # limits act during the iteration instead of truncating a step computed without them.
@@ -314,43 +323,14 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # p
                         changed = True
             if not changed:
                 break
-        # Geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885, 2012): the error's second directional
-        # derivative along dq, by a finite difference, bends the step along the curved valley that a near-singular
-        # solution sits in; plain LM crawls there. The step is dq + acc/2, or dq when the correction is large. It
-        # costs one more fk, so it is only computed while progress is slow (the quadratic finish does not need it).
-        half = 0.0
-        if slow:
-            for j in range(n):
-                qn[j] = q[j] + _H_PROBE * dq[j]
-            _pose(C, P, path, qn, Tp, axes, orig)
-            _log_err(Tt, Tp, ev)
-            for r in range(6):
-                jv = 0.0
-                for j in range(n):
-                    jv += J[r, j] * dq[j]
-                ev[r] = (2.0 / _H_PROBE) * ((ev[r] - e[r]) / _H_PROBE + jv)
-            for j in range(n):
-                s = 0.0
-                for r in range(6):
-                    if w[r] != 0.0:
-                        s += w[r] * J[r, j] * ev[r]
-                gv[j] = s
-            _backsolve(M, gv, fixed, acc)
-            na = 0.0
-            nv = 0.0
-            for j in range(n):
-                na += acc[j] * acc[j]
-                nv += dq[j] * dq[j]
-            # far from the solution the correction is often large; then the plain LM step is taken
-            half = 0.5 if 4.0 * na <= _ALPHA * _ALPHA * nv else 0.0  # 2|a| <= α|v|
         # Far from the solution a Gauss–Newton step can swing a joint by radians into another basin of the error;
         # capping the largest joint step keeps the attempt near its start (fewer stalls at limits, measured).
         big = 0.0
         for j in range(n):
-            big = max(big, abs(dq[j] + half * acc[j]))
+            big = max(big, abs(dq[j]))
         scale = _STEP_MAX / big if big > _STEP_MAX else 1.0
         for j in range(n):
-            qn[j] = q[j] + scale * (dq[j] + half * acc[j])
+            qn[j] = q[j] + scale * dq[j]
         _project(qn, L)
         _pose(C, P, path, qn, T, axes, orig)
         _log_err(Tt, T, en)
@@ -360,14 +340,13 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # p
                 q[j] = qn[j]
             _jacobian_cols(P, path, T, axes, orig, J)  # only at an accepted point: a rejected step needs no J
             e, en = en, e
-            slow = cost_n > _FAST * cost
+            moved = True
             pe, re, cost = pe_n, re_n, cost_n
             res[0], res[1], res[2] = pe, re, cost
             if pe <= tol and re <= tol:
                 return it, True
             mu = max(mu * _MU_DOWN, _MU_MIN)
         else:
-            slow = True
             mu *= _MU_UP
             if mu > _MU_MAX:
                 return it, False  # a local minimum (or a tol below what float64 can reach)
@@ -399,6 +378,71 @@ def _nearest_turn(q, ref, L):  # pragma: no cover - compiled
         q[j] = best
 
 
+@njit(cache=True, inline="always")
+def _distance(a, b, L):  # pragma: no cover - compiled
+    """|a − b| of two configurations (n,) [rad | m], the 2-norm of the SI values (as ik_solutions orders them), a
+    revolute joint that turns fully (limit mode 1 or 2) measured the shorter way round."""
+    s = 0.0
+    for j in range(a.shape[0]):
+        d = abs(a[j] - b[j])
+        if L[j, 3] == 1.0 and L[j, 2] != 0.0:
+            d = d % _TWO_PI
+            d = min(d, _TWO_PI - d)
+        s += d * d
+    return math.sqrt(s)
+
+
+@njit(cache=True, inline="always")
+def _rank_table(Tt, w, starts, poses, L, q0, first, e):  # pragma: no cover - compiled
+    """The restart order's state, made at a solve's first restart: order (3, K), row 0 each entry's rank by its
+    masked pose cost towards Tt (0: nearest, ties by index), row 1 its distance from the starts tried so far (here
+    q0 (n,), attempt 0's start), row 2 1.0 for an entry already tried (first, a cold solve's entry, or none: -1).
+    e (6,) scratch."""
+    K = starts.shape[0]
+    order = np.empty((3, K))
+    cost = order[2]  # the costs first, then the tried flags
+    for k in range(K):
+        _log_err(Tt, poses[k], e)
+        cost[k] = _norms(e, w)[2]
+    for k in range(K):
+        r = 0
+        for j in range(K):
+            if cost[j] < cost[k] or (cost[j] == cost[k] and j < k):
+                r += 1
+        order[0, k] = r
+    for k in range(K):
+        order[1, k] = _distance(starts[k], q0, L)
+        order[2, k] = 1.0 if k == first else 0.0
+    return order
+
+
+@njit(cache=True, inline="always")
+def _next_entry(order, starts, L):  # pragma: no cover - compiled
+    """The table entry a restart takes (an untried one must be left): the lowest rank / K − distance / (the largest
+    distance), where distance is the entry's from the nearest start tried so far (_rank_table's order, updated here:
+    the entry is marked tried and the distances shortened by it). A near pose is a good start, but after a failed one
+    a start far from it leads into another basin more often than the next-nearest pose does (2026-12-17: every
+    attempt of 1,000 targets from all 32 entries recorded, restarts replayed; LM-iteration p99 per target, table
+    order 84 (UR5) and 69 (Stanford), this order 60 and 66, by nearness alone 74 and 130)."""
+    K = starts.shape[0]
+    far = 0.0
+    for k in range(K):
+        if order[2, k] == 0.0:
+            far = max(far, order[1, k])
+    pick = -1
+    low = np.inf
+    for k in range(K):
+        if order[2, k] == 0.0:
+            score = order[0, k] / K - (order[1, k] / far if far > 0.0 else 0.0)
+            if score < low:
+                low = score
+                pick = k
+    order[2, pick] = 1.0
+    for k in range(K):
+        order[1, k] = min(order[1, k], _distance(starts[k], starts[pick], L))
+    return pick
+
+
 @njit(cache=True, nogil=True)
 def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover - compiled
     """Solve one target Tt (4, 4) with the parameters S (see the module docstring) from q_start (n,), revolute results
@@ -413,7 +457,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     q = np.empty(n)
     best = np.empty(n)
     k = path.shape[0]
-    Wv = np.empty((9, max(n, 6)))
+    Wv = np.empty((6, max(n, 6)))
     Wm = _scratch(n, k)
     _merge(P, path, BT, Wm[3])
     fixed = np.zeros(n, dtype=np.bool_)
@@ -424,7 +468,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     poses = S[at + K * n : at + K * (n + 12)].reshape((K, 3, 4))
     first = -1  # the table entry a cold solve starts from
     if K > 0 and S[NS + 7] > 0.5:
-        e = Wv[5, :6]
+        e = Wv[3, :6]
         low = np.inf
         w_rot = min(w[3], w[4], w[5])
         for k in range(K):
@@ -460,17 +504,20 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     total = 0
     used = 0
     ok = False
-    nxt = 0  # the next table entry a restart takes
+    order = np.empty((3, 0))  # the table's ranks and distances, made at the first restart (_rank_table)
     for attempt in range(restarts + 1):
         if attempt > 0:
             used = attempt
-            if nxt == first:
-                nxt += 1
             # the table first, then uniform random starts: a target near the limits may need one
-            if nxt < K and attempt <= _TABLE_FIRST:
+            if attempt <= _TABLE_FIRST and attempt <= K - (1 if first >= 0 else 0):
+                if attempt == 1:
+                    for j in range(n):  # attempt 0's start again: the table entry, or q_start inside the limits
+                        q[j] = starts[first, j] if first >= 0 else q_start[j]
+                    _project(q, L)
+                    order = _rank_table(Tt, w, starts, poses, L, q, first, Wv[3, :6])
+                k = _next_entry(order, starts, L)
                 for j in range(n):
-                    q[j] = starts[nxt, j]
-                nxt += 1
+                    q[j] = starts[k, j]
             else:
                 for j in range(n):
                     lo = L[j, 0]
@@ -490,7 +537,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     _nearest_turn(best, q_ref, L)
     # Verify at the returned q: the residual recomputed from scratch and the limits checked inclusively.
     T = Wm[0]
-    e = Wv[5, :6]
+    e = Wv[3, :6]
     _fk_into(P, path, BT, best, T)  # the chain's own fk, not the iterations' merged one: fk's answer is verified
     _log_err(Tt, T, e)
     pe, re, _ = _norms(e, w)

@@ -9,9 +9,9 @@ at a limit whose step points outwards is held and the step solved again, every s
 (revolute joints whose range covers a full turn wrap by 2π, prismatic joints never wrap, continuous joints are free).
 A cold solve starts from the entry of a fixed per-robot table of starts (home and 31 configurations drawn once from the
 middle half of each joint's range, _start_table) whose pose is nearest the target; a start that stalls is followed
-by restarts from the table's entries (the first 8), then by random ones inside the limits from a seeded generator
-(splitmix64 in the kernel, so a batch needs no per-target numpy state; the same seed gives the same result). A warm
-solve starts from q0 and restarts the same way.
+by restarts from 8 of the table's entries (near the target's pose and far from the starts tried), then by random
+ones inside the limits from a seeded generator (splitmix64 in the kernel, so a batch needs no per-target numpy
+state; the same seed gives the same result). A warm solve starts from q0 and restarts the same way.
 
 Success is claimed only after verification: fk is recomputed at the returned q, and the position error (norm of the
 masked x y z components) and the rotation error (norm of the masked rx ry rz components) are both <= tol, with every
