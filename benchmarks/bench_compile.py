@@ -58,7 +58,7 @@ def child(name: str) -> None:
     if name == "solve_all":
         kernel, args = K.solve_all, solve_args
     elif name == "closed_form":
-        allowed = ik_analytic.allowed(robot, None)  # read-only, as the API passes it
+        allowed = ik_analytic.allowed(robot, None)  # an int bit set, as the API passes it
         out_all = np.empty((plan.rows, robot.n + 7))
         kernel, args = C.closed_form, (plan.F, plan.Ix, allowed, T, q.copy(), C.ALL, out_all)
     else:

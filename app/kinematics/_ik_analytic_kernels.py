@@ -15,11 +15,16 @@ Every root comes from one equation A·cos θ + B·sin θ = C (_roots): two roots
 √(A² + B²) by less than _CLAMP, a pose on the boundary), or none: then FLAG_BEYOND is set when the excess is beyond
 _PROOF, which proves the target unreachable (the geometry's constants are exact), else FLAG_NEAR.
 
-The helpers are compiled functions of their own (`@njit(cache=True)`), not `inline="always"`: numba's IR inlining
-of these larger helpers into solve_all cost more than it saved. Measured with benchmarks/bench_compile.py
-(2026-12-17, empty cache, CPU seconds on a shared 2-core machine): 99.5 s to compile solve_all with every helper
-inlined, 61.7 s without inlining _spherical / _parallel / _cartesian, 40.5 s with no inlining at all; a warm call on
-the Puma took 23.8, 23.7 and 13.5 µs (median of 2,000).
+The root finders _spherical, _parallel, _cartesian are compiled functions of their own (`@njit(cache=True)`), not
+`inline="always"`: numba's IR inlining of these larger helpers into solve_all cost more than it saved. Measured with
+benchmarks/bench_compile.py (2026-12-17, empty cache, CPU seconds on a shared 2-core machine): 99.5 s to compile
+solve_all with every helper inlined, 61.7 s without inlining _spherical / _parallel / _cartesian, 40.5 s with no
+inlining at all; a warm call on the Puma took 23.8, 23.7 and 13.5 µs (median of 2,000). The small helpers they call
+in loops (_wrist, _planar and the ones those call) are inlined: numba counts the references of every array argument
+of a function that passes it on to another compiled function (an atomic increment and decrement, each a call, per
+argument and call: numba's pruning of those counts cannot see into the callee), so _wrist alone, called for each arm
+pose with eight arrays, made ~28 such calls each time. With them inlined, numba's reference counting fell from ~17.5%
+to ~9% of the closed form's samples (perf, 2026-12-17 evening, docs/benchmarks.md).
 
 Scratch: numba allocates every np.empty of a kernel on the heap (~75-160 ns each here, with its release), and one
 ik_solutions call made ~45 of them. So the root finders write into a workspace the caller allocates once: ws
@@ -60,7 +65,7 @@ _PROOF = 1e-7  # relative excess of |C| that proves no root
 _TINY = 1e-12
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _roots(A, B, C, r):  # pragma: no cover - compiled
     """Roots θ of A·cos θ + B·sin θ = C into r (2,): returns (count, flags); count -1 when A = B = 0 = C (any θ)."""
     R = math.sqrt(A * A + B * B)
@@ -94,11 +99,15 @@ def _wrap(v):  # pragma: no cover - compiled
     return w
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mrz(A, v, out):  # pragma: no cover - compiled
     """out (4, 4) <- A · Rz(v)."""
-    c = math.cos(v)
-    s = math.sin(v)
+    _mrz_cs(A, math.cos(v), math.sin(v), out)
+
+
+@njit(cache=True, inline="always")
+def _mrz_cs(A, c, s, out):  # pragma: no cover - compiled
+    """out (4, 4) <- A · Rz(v) for c = cos v, s = sin v (a caller that has them: the same bits, a sincos less)."""
     for r in range(4):
         x = A[r, 0]
         y = A[r, 1]
@@ -108,7 +117,7 @@ def _mrz(A, v, out):  # pragma: no cover - compiled
         out[r, 3] = A[r, 3]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mm(A, B, out):  # pragma: no cover - compiled
     """out (4, 4) <- A · B for rigid transforms."""
     for r in range(3):
@@ -123,7 +132,7 @@ def _mm(A, B, out):  # pragma: no cover - compiled
     out[3, 3] = 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _inv_apply(T, p, out):  # pragma: no cover - compiled
     """out (3,) <- T⁻¹ · p for a rigid T (4, 4) and a point p (3,)."""
     d0 = p[0] - T[0, 3]
@@ -133,7 +142,7 @@ def _inv_apply(T, p, out):  # pragma: no cover - compiled
         out[k] = T[0, k] * d0 + T[1, k] * d1 + T[2, k] * d2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _plane(Kc, x):  # pragma: no cover - compiled
     """(p (2), u1 (2), u2 (2)) of the planar 2R of _planar: Kc · Rz(v_b) · x has xy p + cos v_b · u1 + sin v_b · u2."""
     p0 = Kc[0, 3]
@@ -145,7 +154,7 @@ def _plane(Kc, x):  # pragma: no cover - compiled
     return p0, p1, u10, u11, u20, u21
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
     """The planar 2R Rz(v_a) · Kc · Rz(v_b) · x = y in the xy plane (Kc maps z to ±z): rows (v_a, v_b, cross) into
     out (2, 3), cross = (link 1 × link 2) · z, the elbow's side; returns (count, flags). x, y (3,) points; only their
@@ -166,7 +175,7 @@ def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
     return k, flags
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _elbow(Kc, x, v_b):  # pragma: no cover - compiled
     """(g0, g1, cross) of the planar 2R of _planar at its second joint's value v_b: g the xy of Kc · Rz(v_b) · x,
     cross = (link 1 × link 2) · z, the elbow's side (the configuration's sign)."""
@@ -178,7 +187,7 @@ def _elbow(Kc, x, v_b):  # pragma: no cover - compiled
     return g0, g1, p0 * (g1 - p1) - p1 * (g0 - p0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _wrist(Q, K45, K56, v4_ref, r2, out, M, N, Z):  # pragma: no cover - compiled
     """Rz(v4) · K45 · Rz(v5) · K56 · Rz(v6) = Q (rotations; Q (3+, 3+)): rows (v4, v5, v6, bend) into out (2+, 4),
     bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend; returns (count, flags). M, N, Z (4, 4)
@@ -194,26 +203,26 @@ def _wrist(Q, K45, K56, v4_ref, r2, out, M, N, Z):  # pragma: no cover - compile
     if k <= 0:
         return 0, flags
     gxy = math.sqrt(g0 * g0 + g1 * g1)
+    ag = math.atan2(g1, g0) if gxy > 1e-12 else 0.0  # axis 6's azimuth in the target: the same for both roots
     for a in range(4):
         for b in range(4):
-            Z[a, b] = 0.0
+            Z[a, b] = 1.0 if a == b and a < 3 else 0.0
     for j in range(k):
         v5 = r2[j]
-        h0, h1, bend = _bend(K45, K56, v5)
+        c5 = math.cos(v5)
+        s5 = math.sin(v5)
+        h0, h1, bend = _bend_cs(K45, K56, c5, s5)
         if gxy <= 1e-12:
             v4 = v4_ref
             flags |= FLAG_WRIST
         else:
-            v4 = math.atan2(g1, g0) - math.atan2(h1, h0)
+            v4 = ag - math.atan2(h1, h0)
             if gxy <= 1e-9:
                 flags |= FLAG_WRIST
         # N = (Rz(v4) · K45 · Rz(v5) · K56)ᵀ · Q: a rotation about z by v6
-        for a in range(3):
-            for b in range(3):
-                Z[a, b] = 1.0 if a == b else 0.0
         _mrz(Z, v4, M)
         _mm(M, K45, N)
-        _mrz(N, v5, M)
+        _mrz_cs(N, c5, s5, M)
         _mm(M, K56, N)
         n00 = N[0, 0] * Q[0, 0] + N[1, 0] * Q[1, 0] + N[2, 0] * Q[2, 0]
         n10 = N[0, 1] * Q[0, 0] + N[1, 1] * Q[1, 0] + N[2, 1] * Q[2, 0]
@@ -224,7 +233,7 @@ def _wrist(Q, K45, K56, v4_ref, r2, out, M, N, Z):  # pragma: no cover - compile
     return k, flags
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _axes(K45, K56):  # pragma: no cover - compiled
     """(u (3), m (3), u · m) of the wrist of _wrist: u = axis 5 in joint 4's moving frame (K45's z), m = axis 6 at
     v5 = 0 (K45 · K56's z)."""
@@ -242,11 +251,15 @@ def _axes(K45, K56):  # pragma: no cover - compiled
 def _bend(K45, K56, v5):  # pragma: no cover - compiled
     """(h0, h1, bend) of the wrist of _wrist at v5: h the xy of axis 6's direction in joint 4's moving frame,
     bend = (axis 4 × axis 6) · axis 5 (its sign: the wrist's configuration)."""
+    return _bend_cs(K45, K56, math.cos(v5), math.sin(v5))
+
+
+@njit(cache=True, inline="always")
+def _bend_cs(K45, K56, c, s):  # pragma: no cover - compiled
+    """_bend at the v5 with c = cos v5, s = sin v5."""
     u0, u1, u2, m0, m1, m2, um = _axes(K45, K56)
     x0 = u1 * m2 - u2 * m1
     x1 = u2 * m0 - u0 * m2
-    c = math.cos(v5)
-    s = math.sin(v5)
     h0 = um * u0 + c * (m0 - um * u0) + s * x0
     h1 = um * u1 + c * (m1 - um * u1) + s * x1
     return h0, h1, u1 * h0 - u0 * h1
@@ -296,10 +309,12 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     E = G[6]
     w1, x, r2, v1s = ws[0, 0], ws[0, 1], ws[0, 2], ws[0, 3]  # rows of four: points and root pairs
     y, z = ws[1, 0], ws[1, 1]
-    pair, trip, F, H, Q = ws[2], ws[3], ws[4], ws[5], ws[6]  # 4 × 4 blocks
+    pair, trip, F, H, Q, F2 = ws[2], ws[3], ws[4], ws[5], ws[6], ws[10]  # 4 × 4 blocks
+    M, N, Z = ws[7], ws[8], ws[9]  # _wrist's
+    # every view made once here: numba counts the references of each view it makes (an atomic increment and
+    # decrement, ~20-30 ns each on the test machine), and in the loops below they were made for every arm pose
+    G0, K12, K23, G3, K45, K56 = G[0], G[1], G[2], G[3], G[4], G[5]
     _centres(G, vec, Tt, w1, x, ws[1, 2], ws[1, 3])
-    K12 = G[1]
-    K23 = G[2]
     # axes 2 ∥ 3: W's coordinate along axis 2 is fixed, k = z of K23 · Rz(v3) · x
     kz = K23[2, 2] * x[2] + K23[2, 3]
     n0 = K12[0, 2]
@@ -324,18 +339,19 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
         _inv_apply(K12, z, y)  # W in joint 2's frame before its motion
         k2, f = _planar(K23, x, y, r2, pair)
         flags |= f
+        if k2 > 0:
+            _mrz(G0, v1, F)
+            _mm(F, K12, F2)  # joint 2's frame before its motion, in the world: the same for both elbows
         for i2 in range(k2):
             elbow = (pair[i2, 2] * vec[6] >= 0.0) == shoulder
             v2 = pair[i2, 0]
             v3 = pair[i2, 1]
-            _mrz(G[0], v1, F)
-            _mm(F, K12, H)
-            _mrz(H, v2, F)
+            _mrz(F2, v2, F)
             _mm(F, K23, H)
             _mrz(H, v3, F)
-            _mm(F, G[3], H)  # joint 4's frame before its motion, in the world
+            _mm(F, G3, H)  # joint 4's frame before its motion, in the world
             _wrist_target(H, Tt, E, Q)
-            k3, f = _wrist(Q, G[4], G[5], qref[3] + add[3], r2, trip, ws[7], ws[8], ws[9])
+            k3, f = _wrist(Q, K45, K56, qref[3] + add[3], r2, trip, M, N, Z)
             flags |= f
             for i3 in range(k3):
                 V[count, 0] = v1
@@ -363,6 +379,7 @@ def _parallel(G, idx, vec, add, Tt, V, P, path, BT, ws, vs):  # pragma: no cover
     flags = 0
     D0 = G[0]
     D1 = G[1]
+    D2 = G[2]
     org, y, x, r2 = ws[0, 0], ws[0, 1], ws[0, 2], ws[0, 3]
     pair, F, H, T = ws[2], ws[4], ws[5], ws[6]
     v, q = vs[3], vs[4]
@@ -393,7 +410,7 @@ def _parallel(G, idx, vec, add, Tt, V, P, path, BT, ws, vs):  # pragma: no cover
             _mrz(D0, pair[j, 0], F)
             _mm(F, D1, H)
             _mrz(H, pair[j, 1], F)
-            _mm(F, G[2], H)
+            _mm(F, D2, H)
             # Rz(v3) = Hᵀ · R_t · D_3ᵀ
             n00 = 0.0
             n10 = 0.0

@@ -86,21 +86,23 @@ def _residual(P, path, BT, Tt, w, q, W, qv, T, e):  # pragma: no cover - compile
 
 
 @njit(cache=True)
-def _turns(x, L, base, cnt):  # pragma: no cover - compiled
-    """base (n,), cnt (n,) <- per coordinate of x (n,) the lowest value ≡ x modulo 2π inside its limits and how many
-    such values there are (a revolute joint with finite limits; others: x itself, 1 inside the limits, 0 outside);
-    returns the number of combinations, at most MAX_EXPANDED."""
+def _turns(buf, i, L, base, cnt):  # pragma: no cover - compiled
+    """base (n,), cnt (n,) <- per coordinate of x = buf[i, :n] (n = L's rows) the lowest value ≡ x modulo 2π inside
+    its limits and how many such values there are (a revolute joint with finite limits; others: x itself, 1 inside
+    the limits, 0 outside); returns the number of combinations, at most MAX_EXPANDED. (The row by its index: a view
+    of it costs numba a reference count, an atomic increment and decrement, more than this loop's arithmetic.)"""
     total = 1
-    for j in range(x.shape[0]):
+    for j in range(L.shape[0]):
         lo = L[j, 0]
         hi = L[j, 1]
         c = 0
-        first = x[j]
+        x = buf[i, j]
+        first = x
         if L[j, 3] == 1.0 and L[j, 2] != 2.0:
-            first = x[j] + _TWO_PI * math.ceil((lo - x[j]) / _TWO_PI - 1e-12)
+            first = x + _TWO_PI * math.ceil((lo - x) / _TWO_PI - 1e-12)
             while first + _TWO_PI * c <= hi + 1e-12:
                 c += 1
-        elif L[j, 2] == 2.0 or lo <= x[j] <= hi:
+        elif L[j, 2] == 2.0 or lo <= x <= hi:
             c = 1
         base[j] = first
         cnt[j] = c
@@ -164,8 +166,9 @@ def _limit_break(q, L, out):  # pragma: no cover - compiled
 @njit(cache=True, nogil=True)
 def closed_form(F, Ix, allowed, Tt, q, mode, out):  # pragma: no cover - compiled
     """mode ALL: _all(F, Ix, Tt, q, out), returns its (k_in, k_out, flags); NEAREST / NEAREST_WARM:
-    _nearest(F, Ix, allowed, Tt, q, mode == NEAREST_WARM, out[0]), returns (its status, 0, 0). allowed (CODES,)
-    bool is only read by _nearest; out (rows, n + 7) for ALL, (1, n + 7) otherwise."""
+    _nearest(F, Ix, allowed, Tt, q, mode == NEAREST_WARM, out[0]), returns (its status, 0, 0). allowed (int): bit c
+    set where configuration code c may be the answer (ik_analytic.allowed), only read by _nearest (an int costs
+    numba's dispatch less than an array); out (rows, n + 7) for ALL, (1, n + 7) otherwise."""
     if mode == ALL:
         return _all(F, Ix, Tt, q, out)
     return _nearest(F, Ix, allowed, Tt, q, mode == NEAREST_WARM, out[0]), 0, 0
@@ -183,7 +186,9 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     K.FLAG_* bits. k_in is -1 / -2 when Tt / ref has a non-finite entry (nothing solved). out must hold
     K.MAX_ROOTS · (the most representatives a root can have) + K.MAX_ROOTS rows (ik_analytic.kernel_pack's rows).
     Six allocations a call (rev in _unpack, buf, the workspace ws and vs, iv, d): the root finders and fk write into
-    the workspace (_ik_analytic_kernels' module docstring), where they used to allocate ~40 arrays of their own.
+    the workspace (_ik_analytic_kernels' module docstring), where they used to allocate ~40 arrays of their own. The
+    loops make no views (rows by index, q copied): each view costs numba a reference count (an atomic increment and
+    decrement); numba's were ~21% of this kernel's time (docs/benchmarks.md).
     """
     bad = _finite_target(Tt, ref)
     if bad != 0:
@@ -206,6 +211,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     qv[0] = 0.0  # fk_resume holds no frames yet
     base = vs[3]
     polished = vs[4]  # n + NI <= 11 entries
+    lim = vs[5]  # _limit_break's
     W = ws[K.WS :]
     iv = np.empty((3, nr), dtype=np.int64)
     cnt = iv[0]
@@ -214,24 +220,33 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     k_in = 0
     k_out = 0
     for i in range(k):
-        root = rows[i]
-        total = _turns(root[:n], L, base, cnt)
-        if total == 0:
-            root[n], root[n + 1] = _residual(P, path, BT, Tt, w, root[:n], W, qv, T, e)
-            if root[n] <= tol and root[n + 1] <= tol and not _dup(root, buf, cap, k_out, rev, True):
-                for a in range(n + 3):
-                    buf[cap + k_out, a] = root[a]
-                _limit_break(root, L, buf[cap + k_out, n + 4 :])
-                k_out += 1
-            continue
+        ri = nr + i  # the root's row in buf
+        total = _turns(buf, ri, L, base, cnt)
+        outside = total == 0  # then the root itself is verified once, and kept apart
         for a in range(n):
             digit[a] = 0
-        for _ in range(total):
+        for _ in range(max(total, 1)):
             for a in range(n):
-                q[a] = min(max(base[a] + _TWO_PI * digit[a], L[a, 0]), L[a, 1])
+                q[a] = buf[ri, a] if outside else min(max(base[a] + _TWO_PI * digit[a], L[a, 0]), L[a, 1])
             # each representative verified at its own q (a 2π shift changes fk by rounding); those of one root
-            # share their first joints, and the two wrist solutions of an arm pose their first three
-            pe, re = _residual(P, path, BT, Tt, w, q, W, qv, T, e)
+            # share their first joints, and the two wrist solutions of an arm pose their first three. _residual's
+            # work written out: a call of it passed ten arrays, each reference counted (an atomic increment and
+            # decrement) on every call; fk_resume gets _all's own arrays, which numba does not count again
+            fk_resume(P, path, BT, q, W, qv, T)
+            _log_err(Tt, T, e)
+            pe, re, _ = _norms(e, w)
+            if outside:
+                if pe <= tol and re <= tol and not _dup(q, buf, cap, k_out, rev, True):
+                    for a in range(n):
+                        buf[cap + k_out, a] = q[a]
+                    buf[cap + k_out, n] = pe
+                    buf[cap + k_out, n + 1] = re
+                    buf[cap + k_out, n + 2] = buf[ri, n + 2]
+                    _limit_break(q, L, lim)
+                    for a in range(3):
+                        buf[cap + k_out, n + 4 + a] = lim[a]
+                    k_out += 1
+                continue
             if not (pe <= tol and re <= tol):
                 _solve_core(P, path, BT, L, Tt, Sp, q, q, polished)
                 pe = polished[n]
@@ -254,7 +269,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
                 buf[k_in, a] = q[a]
             buf[k_in, n] = pe
             buf[k_in, n + 1] = re
-            buf[k_in, n + 2] = root[n + 2]
+            buf[k_in, n + 2] = buf[ri, n + 2]
             k_in += 1
     d = np.empty(k_in + k_out)
     for i in range(k_in + k_out):
@@ -276,7 +291,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
 @njit(cache=True)
 def _nearest(F, Ix, allowed, Tt, q0, warm, out):  # pragma: no cover - compiled
     """The verified closed-form solution of Tt (4, 4) [m] nearest q0 (n,) [rad | m] whose configuration code c has
-    allowed[c] (allowed (CODES,) bool), into out (n + NI + 1+,): q, then _ik_kernels' INFO (position error [m],
+    bit c set in allowed (int), into out (n + NI + 1+,): q, then _ik_kernels' INFO (position error [m],
     rotation error [rad], iterations, restarts 0, success 1.0), then the configuration code.
 
     Candidates: each root moved by 2π to the representative inside the limits nearest q0, nearest first; each is
@@ -306,7 +321,7 @@ def _nearest(F, Ix, allowed, Tt, q0, warm, out):  # pragma: no cover - compiled
                 inside = False
         if pe <= tol and re <= tol and inside:
             code = K.code_of(Ix[1], G, idx, vec, add, Tt, qref)  # q0's own configuration, nothing solved
-            if allowed[code]:
+            if (allowed >> code) & 1 == 1:
                 for a in range(n):
                     out[a] = qref[a]
                 out[n] = pe
@@ -326,7 +341,7 @@ def _nearest(F, Ix, allowed, Tt, q0, warm, out):  # pragma: no cover - compiled
         s = 0.0
         for a in range(n):
             s += (Q[i, a] - qref[a]) ** 2
-        d[i] = math.sqrt(s) if (ok[i] and allowed[int(rows[i, n + 2])]) else np.inf
+        d[i] = math.sqrt(s) if (ok[i] and (allowed >> int(rows[i, n + 2])) & 1 == 1) else np.inf
     order = np.empty(k, dtype=np.int64)
     _order(d, k, order)
     for i in order:

@@ -89,7 +89,7 @@ class SolutionRows(Sequence[Solution]):
         return s
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@dataclass(frozen=True, eq=False)  # no slots: ik._closed_solutions fills the __dict__ (cheaper than __init__)
 class IKSolutions:
     """Every distinct solution of one target, nearest the reference first.
 
@@ -209,11 +209,9 @@ def labels(robot: Robot) -> tuple[str, ...]:
 
 
 @lru_cache(maxsize=1024)
-def allowed(robot: Robot, config: str | None) -> NDArray[np.bool_]:
-    """(CODES,) bool: the codes whose label is config (None: every code), the kernels' `allowed` (read-only)."""
-    a = np.array([config is None or s == config for s in labels(robot)], dtype=np.bool_)
-    a.flags.writeable = False
-    return a
+def allowed(robot: Robot, config: str | None) -> int:
+    """The codes whose label is config (None: every code) as a bit set, bit c for code c: the kernels' `allowed`."""
+    return sum(1 << c for c, s in enumerate(labels(robot)) if config is None or s == config)
 
 
 def kernel_pack(robot: Robot, S: Array, S_polish: Array, L: Array) -> tuple[Array, NDArray[np.int64], int]:

@@ -13,7 +13,7 @@ import pytest
 
 from app.kinematics import Robot, configuration, fk, fk_frames, ik, ik_solutions, to_modified, to_standard
 from app.kinematics.dh import dh_rows, robot_from_dh
-from app.kinematics.ik_analytic import SolutionRows, limit_reason
+from app.kinematics.ik_analytic import IKSolutions, SolutionRows, limit_reason
 from app.kinematics.ik_geometry import detect, reach_bound
 from app.kinematics.transforms import rotation_log, transl, trotx
 from app.robotfile import load_robot
@@ -346,6 +346,24 @@ def test_inside_and_outside_rows_read_their_own_part_of_the_output() -> None:
     none_out = ik_solutions(wide, fk(wide, np.radians([20.0, -30.0, 40.0, 25.0, 35.0, -50.0]))).outside_limits
     assert isinstance(none_out, SolutionRows) and len(none_out) == 0 and list(none_out) == []
     assert none_out.q.shape == (0, 6)
+
+
+def test_closed_form_result_is_the_frozen_public_type() -> None:
+    # ik._closed_solutions fills an IKSolutions without its __init__, and ik_solutions looks the plan up by the robot
+    # alone at the default settings: the same fields, frozen, and the same answer as through the general plan lookup
+    r = robot("puma560.yaml")
+    T = fk(r, np.radians([20.0, -30.0, 40.0, 25.0, 35.0, -50.0]))
+    sols = ik_solutions(r, T)
+    assert type(sols) is IKSolutions
+    assert vars(sols).keys() == {f.name for f in dataclasses.fields(IKSolutions)}
+    assert sols.method == "closed form" and sols.warnings == () and sols.singular == () and not sols.beyond_reach
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        sols.method = "numerical"  # type: ignore[misc]
+    assert dataclasses.replace(sols, beyond_reach=True).solutions is sols.solutions
+    general = ik_solutions(r, T, mask=r.task_mask)  # a mask given: the six-key plan
+    for a, b in ((general.solutions, sols.solutions), (general.outside_limits, sols.outside_limits)):
+        assert isinstance(a, SolutionRows) and isinstance(b, SolutionRows) and len(b) > 0
+        assert np.array_equal(a.q, b.q) and [s.config for s in a] == [s.config for s in b]
 
 
 def test_read_only_and_non_finite_inputs() -> None:
