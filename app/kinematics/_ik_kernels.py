@@ -48,6 +48,14 @@ _MU_UP = 5.0  # after a rejected step
 # 87 -> 81, UR5 80 -> 73, Panda 164 -> 145, all solved; 0.7 sliding lost a Stanford target, window 4 too.
 _STALL_WINDOW = 5
 _STALL_DROP = 0.8
+# A cold solve's attempts from the table (its first and the next _TABLE_FIRST) use a window of _STALL_SHORT
+# iterations while the cost is above _STALL_FAR: an attempt heading for a local minimum is given up sooner (replayed
+# restarts, 1,000 targets: LM-iteration p99 Stanford 66 -> 55, UR5 60 -> 60, mean 11.2 -> 10.4 and 13.7 -> 13.2).
+# Warm attempts and the random restarts after the table keep the long window: the short one on every attempt lost
+# targets within ~1e-5 of converging, or that needed over 100 restarts (1 Stanford, 3 Panda of 10,000), and the
+# threshold alone still 2 Panda.
+_STALL_SHORT = 3
+_STALL_FAR = 1e-8
 _TABLE_FIRST = 8  # restarts that take the start table's entries; later ones are uniform random starts
 _STEP_MAX = 1.0  # largest joint step of an iteration [rad | m]: a longer one is scaled down (the same direction)
 _TWO_PI = 2.0 * math.pi
@@ -268,8 +276,9 @@ def _pose(C, P, path, q, T, axes, orig):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # pragma: no cover - compiled
-    """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping.
+def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far):  # pragma: no cover - compiled
+    """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping,
+    far the cost above which the short stall window applies (np.inf: never).
 
     Scratch, allocated once per target: Wv (6, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
     _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
@@ -353,6 +362,8 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0):  # p
         slot = it % _STALL_WINDOW
         if it >= _STALL_WINDOW and cost > _STALL_DROP * ring[slot]:
             return it, False  # crawling over the last window: a restart is cheaper
+        if cost > far and it >= _STALL_SHORT and cost > _STALL_DROP * ring[(it - _STALL_SHORT) % _STALL_WINDOW]:
+            return it, False
         ring[slot] = cost
     return it, False
 
@@ -526,7 +537,8 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                         lo, hi = -math.pi, math.pi
                     q[j] = lo + (hi - lo) * _rand(state)
         mu0 = _MU0_WARM if attempt == 0 and first < 0 else _MU0
-        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0)
+        far = _STALL_FAR if first >= 0 and attempt <= _TABLE_FIRST else np.inf  # a cold solve's table phase
+        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far)
         total += iters
         if ok or res[2] < best_cost:
             best_cost = res[2]
