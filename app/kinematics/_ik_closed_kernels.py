@@ -4,11 +4,9 @@
 work in compiled code: the roots (_ik_analytic_kernels.solve_all, each verified by fk), every 2π representative the
 revolute limits allow, the limits, a numerical polish (_ik_kernels._solve_core without restarts: one warm attempt) of
 a candidate only when its verified residual is above tol, duplicates and the order by distance. Nothing is returned
-that fk has not verified at tol; Python only reads the rows and names them. (numba's cache keys a kernel on its own
-file only: a change to _ik_kernels' solver needs a change here too, or a cached closed_form keeps the old one;
-the polish's iterations run on _ik_kernels' merged chain, _merge, with its sliding stall
-window; the cold start's table scan bounds each entry's cost before its rotation log; `solve` takes one packed G;
-an iteration has no geodesic-acceleration probe and keeps its normal equations across a rejected step.)
+that fk has not verified at tol; Python only reads the rows and names them. A
+change to _ik_kernels' solver (which closed_form inlines) or to _ik_analytic_kernels compiles closed_form again: _jit
+keys numba's cache on the sources of every kernel a kernel calls.
 
 A robot's constants for one mask and one set of settings come as two flat arrays, F and Ix (ik_analytic.kernel_pack),
 because a warm numba call costs ~0.4 µs per array argument on the 2-core test machine (measured 2026-12-17: 2.2 µs
