@@ -48,12 +48,12 @@ _MU_UP = 5.0  # after a rejected step
 # 87 -> 81, UR5 80 -> 73, Panda 164 -> 145, all solved; 0.7 sliding lost a Stanford target, window 4 too.
 _STALL_WINDOW = 5
 _STALL_DROP = 0.8
-# A cold solve's attempts from the table (its first and the next _TABLE_FIRST) use a window of _STALL_SHORT
-# iterations while the cost is above _STALL_FAR: an attempt heading for a local minimum is given up sooner (replayed
-# restarts, 1,000 targets: LM-iteration p99 Stanford 66 -> 55, UR5 60 -> 60, mean 11.2 -> 10.4 and 13.7 -> 13.2).
-# Warm attempts and the random restarts after the table keep the long window: the short one on every attempt lost
-# targets within ~1e-5 of converging, or that needed over 100 restarts (1 Stanford, 3 Panda of 10,000), and the
-# threshold alone still 2 Panda.
+# A cold solve's restarts from the table (the first _TABLE_FIRST) use a window of _STALL_SHORT iterations while the
+# cost is above _STALL_FAR: an attempt heading for a local minimum is given up sooner (replayed restarts, 1,000
+# targets: LM-iteration p99 Stanford 66 -> 57, UR5 60 -> 58, Panda 146 -> 139). The first attempt, warm attempts and
+# the random restarts after the table keep the long window: on the first attempt too the short one gave up on
+# attempts that would have succeeded (first-attempt success 86 -> 82%, UR5 81 -> 70%), and on every attempt it lost
+# targets within ~1e-5 of converging, or that needed over 100 restarts (1 Stanford, 3 Panda of 10,000).
 _STALL_SHORT = 3
 _STALL_FAR = 1e-8
 _TABLE_FIRST = 8  # restarts that take the start table's entries; later ones are uniform random starts
@@ -537,7 +537,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                         lo, hi = -math.pi, math.pi
                     q[j] = lo + (hi - lo) * _rand(state)
         mu0 = _MU0_WARM if attempt == 0 and first < 0 else _MU0
-        far = _STALL_FAR if first >= 0 and attempt <= _TABLE_FIRST else np.inf  # a cold solve's table phase
+        far = _STALL_FAR if first >= 0 and 1 <= attempt <= _TABLE_FIRST else np.inf  # a cold solve's table restarts
         iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far)
         total += iters
         if ok or res[2] < best_cost:

@@ -97,9 +97,9 @@ def test_cold_start_is_the_entry_of_lowest_masked_cost(name: str, mask: list[flo
     # (2026-12-17, evening): first attempt 85.8%, 77.8%, 75.5%; p99 98, 71, 227 (the 4th-5th largest of 400: on
     # 10,000 targets, seeds 0 and 1, the p99 fell, Stanford 81 / 87 -> 71 / 74, UR5 73 / 72 -> 68 / 65, Panda
     # 145 / 148 -> 140 / 116, and an iteration costs less: docs/benchmarks.md)
-    # with the short stall window on a cold solve's table attempts: first attempt 81.3%, 66.3%, 67.5% (more
-    # attempts are given up, each sooner); p99 83, 60, 169 (10,000 targets, seeds 0 / 1: 59 / 62, 61 / 61, 125 / 121)
-    [("stanford.yaml", 0.80, 100), ("ur5.yaml", 0.64, 75), ("panda.yaml", 0.65, 200)],
+    # with the short stall window on a cold solve's table restarts (the first attempt keeps the long one): first
+    # attempt 85.8%, 77.8%, 75.5%; p99 85, 61, 173 (10,000 targets, seeds 0 / 1: 61 / 67, 62 / 63, 124 / 119)
+    [("stanford.yaml", 0.84, 100), ("ur5.yaml", 0.76, 75), ("panda.yaml", 0.74, 200)],
 )
 def test_cold_tail_random_reachable_targets(name: str, first_ok: float, p99_iterations: float) -> None:
     # 400 seeded random reachable targets, cold: every one verified, most on the first attempt, a bounded tail.
