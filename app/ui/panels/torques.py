@@ -10,6 +10,7 @@ it like a program; the fall ends early where a joint reaches its limit (the stop
 
 from __future__ import annotations
 
+import asyncio
 import html
 from typing import TYPE_CHECKING, Any
 
@@ -97,9 +98,13 @@ class TorqueView:
         self._length_scale = length.length_scale
 
     # --- payload ----------------------------------------------------------------------------------------------------
-    def _on_payload(self, event: viser.GuiEvent) -> None:
+    async def _on_payload(self, event: viser.GuiEvent) -> None:
         """Browser values are untrusted: a mass outside [0, MAX_PAYLOAD_KG] or a non-finite offset is refused (the
-        widgets are put back to what is in use)."""
+        widgets are put back to what is in use).
+
+        Async, so it runs on viser's event loop in the order the values arrived: on the thread pool a refused value's
+        put-back could run after a later valid value had reached the widget, and overwrite it (CI, 2026-12-17). The
+        bars are redrawn on a worker thread."""
         m = finite_in(self.mass.value, -1.0, MAX_PAYLOAD_KG + 1.0)
         raw = self.offset.value
         limit = MAX_OFFSET_M / self._length_scale
@@ -112,7 +117,8 @@ class TorqueView:
         self.panel.session.panel_state[PAYLOAD_KEY] = (m, np.array(clamped) * self._length_scale)
         if [float(v) for v in raw] != clamped:  # clamped: show what is used (its echo then matches)
             self.offset.value = (clamped[0], clamped[1], clamped[2])
-        self.refresh(self.panel.session.state.snapshot(), force=True)
+        snap = self.panel.session.state.snapshot()
+        await asyncio.get_running_loop().run_in_executor(None, lambda: self.refresh(snap, force=True))
 
     def _put_back(self, current: Payload | None) -> None:
         self.mass.value = float(current[0]) if current else 0.0
