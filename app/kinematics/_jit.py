@@ -72,6 +72,7 @@ _exercises: list[Callable[[], None]] = []  # warm.exercise (warm.py), then other
 _noticed = False
 _held = False  # the worker waits for its start (compile_in_background's `after`): every kernel runs as Python
 _python_modules: dict[int, dict[str, Any]] = {}  # id(a kernel module's globals) -> their plain-Python copy
+_of_dispatcher: dict[int, Kernel] = {}  # id(numba's dispatcher) -> its Kernel (a swapped kernel's module holds it)
 _interpreted = False  # inside interpreted(): every kernel runs as Python
 _probe = threading.local()  # .active: a cache miss aborts the compile (see _load_cached)
 _compiler: list[str] | None = None  # the command that fills numba's cache in a child process (compile_in_background)
@@ -140,6 +141,7 @@ class Kernel:
                     # the caller's thread: what __call__ does for a new signature happens instead (see _unmatched)
                     d._compile_for_args = self._unmatched
                     self._dispatcher = d
+                    _of_dispatcher[id(d)] = self
         return self._dispatcher
 
     @property
@@ -242,12 +244,8 @@ def _python_globals(g: dict[str, Any]) -> dict[str, Any]:
 
 
 def _kernel_of(v: Any) -> Kernel | None:
-    if isinstance(v, Kernel):
-        return v
-    for k in _kernels:  # a swapped kernel's module holds its dispatcher
-        if k._dispatcher is not None and v is k._dispatcher:
-            return k
-    return None
+    """The Kernel v is, or whose dispatcher v is; None for anything else."""
+    return v if isinstance(v, Kernel) else _of_dispatcher.get(id(v))
 
 
 class _PythonModule:
@@ -271,18 +269,13 @@ def _called_kernels(func: Callable[..., Any]) -> tuple[Kernel, ...]:
         code = codes.pop()
         names.update(code.co_names)
         codes.extend(c for c in code.co_consts if isinstance(c, types.CodeType))
-    swapped = {id(k._dispatcher): k for k in _kernels if k._dispatcher is not None}  # _kernel_of, for many values
-
-    def kernel(v: Any) -> Kernel | None:
-        return v if isinstance(v, Kernel) else swapped.get(id(v))
-
     found: list[Kernel] = []
     g = func.__globals__
     for name in names:
         v = g.get(name)
         if isinstance(v, types.ModuleType):
-            found.extend(k for k in (kernel(getattr(v, attr, None)) for attr in names) if k is not None)
-        elif (k := kernel(v)) is not None:
+            found.extend(k for k in (_kernel_of(getattr(v, attr, None)) for attr in names) if k is not None)
+        elif (k := _kernel_of(v)) is not None:
             found.append(k)
     return tuple(found)
 
