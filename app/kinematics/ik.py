@@ -8,7 +8,8 @@ sec. 10.3), so the finish is close to Gauss–Newton and quadratic. Joint limits
 at a limit whose step points outwards is held and the step solved again, every step is projected into the limits
 (revolute joints whose range covers a full turn wrap by 2π, prismatic joints never wrap, continuous joints are free).
 A cold solve starts from the entry of a fixed per-robot table of starts (home and 31 configurations drawn once from the
-middle half of each joint's range, _start_table) whose pose is nearest the target; a start that stalls is followed
+middle half of each limited joint's range and from a whole turn of a joint that turns fully, _start_table) whose pose
+is nearest the target; a start that stalls is followed
 by restarts from 8 of the table's entries (near the target's pose and far from the starts tried), then by random
 ones inside the limits from a seeded generator (splitmix64 in the kernel, so a batch needs no per-target numpy
 state; the same seed gives the same result). A warm solve starts from q0 and restarts the same way.
@@ -246,15 +247,24 @@ START_TABLE = 32  # entries of a robot's start table (home and 31 drawn ones)
 @lru_cache(maxsize=256)
 def _start_table(robot: Robot) -> Array:
     """The robot's start table for the kernels, flat (K·(n + 12),): K starts [rad | m] (home moved into the limits,
-    then START_TABLE − 1 configurations drawn with a fixed seed from the middle half of each joint's range, ±π where
-    a limit is infinite), then their tool poses (the top 3 × 4 of fk each). A start far from the limits stalls less
-    often than a uniform random one (measured: 64% of LM attempts succeed from such starts on the Stanford arm against
-    46% from uniform ones), and the entry whose pose is nearest a target is a better first start than home alone."""
-    _, home = _limits(robot)
+    then START_TABLE − 1 configurations drawn with a fixed seed), then their tool poses (the top 3 × 4 of fk each).
+
+    A joint the limits clamp is drawn from the middle half of its range: a start far from the limits stalls less often
+    than a uniform random one (measured: 64% of LM attempts succeed from such starts on the Stanford arm against 46%
+    from uniform ones). A revolute joint whose range covers a full turn (the solver wraps it, limit mode 1) or that is
+    continuous has no limit to stay away from: it is drawn from one whole turn about its range's middle (±π for a
+    continuous one), which the middle half of a ±180° range would cut to ±90°, half the arm's poses. Measured
+    2026-12-18 (3,000 targets, cold numerical solves, LM-iteration p95 / p99): the toolbox's UR5 (±180° on every
+    joint) 44 / 99 with the middle half, 34 / 70 with the whole turn (robots/ur5.yaml's ±360°: 34 / 66 either way),
+    its Sawyer 35 / 83 -> 30 / 59, robots/fanuc.yaml 26 / 61 -> 24 / 39; Stanford and Panda (no such joint) unchanged.
+    The entry whose pose is nearest a target is a better first start than home alone."""
+    L, home = _limits(robot)
     lim = sampling_range(robot.qlim)
     mid = lim.mean(axis=1)
+    # the fraction of the range drawn from: half, or one turn of a joint that turns fully (its range >= 2π)
+    part = np.where(L[:, 2] == 0.0, 0.5, 2 * math.pi / (lim[:, 1] - lim[:, 0]))
     rng = np.random.default_rng(0)
-    Q = mid + 0.5 * (rng.uniform(lim[:, 0], lim[:, 1], size=(START_TABLE, robot.n)) - mid)
+    Q = mid + part * (rng.uniform(lim[:, 0], lim[:, 1], size=(START_TABLE, robot.n)) - mid)
     Q[0] = home
     T = fk(robot, Q)
     return np.concatenate([Q.ravel(), T[:, :3, :].ravel()])
@@ -374,7 +384,11 @@ def ik_batch(
     """ik over N targets in parallel: T_target (N, 4, 4) [m]; q0 None, (n,) shared or (N, n) per target [rad | m].
 
     Row i of the result equals ik(robot, T_target[i], q0[i], ..., method='numerical') exactly (same algorithm, same
-    seed per target): a batch is the numerical solver's throughput path, on every geometry.
+    seed per target) wherever that solves it: a batch is the numerical solver's throughput path, on every geometry.
+    On a closed-form geometry a row the numerical solver fails is ik(..., method='auto')'s answer instead (the closed
+    form nearest q0, or the closed form's reason), so a batch never fails a target a single call solves: on 10,000
+    random reachable targets (2026-12-18, seed 1) the numerical solver alone left 2 on the FANUC and 1 on the Puma,
+    all three solved by the closed form.
     """
     T = _as_target(T_target)
     if T.ndim == 2:
@@ -396,6 +410,15 @@ def ik_batch(
     q = np.ascontiguousarray(out[:, :n])
     reasons = [""] * N
     for i in np.flatnonzero(~success):
+        if p.closed:  # the single call's answer, its reason too where the closed form fails as well
+            one = ik(robot, T[i], None if q0 is None else Q[i], mask, tol, max_iter, restarts, seed)
+            if not isinstance(one, IKResult):  # a (4, 4) target gives one IKResult
+                raise TypeError(type(one))
+            q[i] = one.q
+            out[i, n : n + 4] = one.position_error, one.rotation_error, one.iterations, one.restarts_used
+            success[i] = one.success
+            reasons[i] = one.reason
+            continue
         reasons[i] = _reason(
             robot, q[i], T[i], p.w, tol, out[i, n], out[i, n + 1], int(out[i, n + 2]), int(out[i, n + 3])
         )

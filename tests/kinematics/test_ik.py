@@ -251,10 +251,29 @@ def test_batch_equals_single(name: str) -> None:
         assert isinstance(b, BatchIKResult) and len(b) == len(T)
         for i in range(len(T)):
             s = single(r, T[i], q0=None if q0 is None else q0[i], restarts=10, method="numerical")
+            if not s.success:  # the single call's own answer (the closed form's, on the Puma and the SCARA)
+                s = single(r, T[i], q0=None if q0 is None else q0[i], restarts=10)
             np.testing.assert_array_equal(b.q[i], s.q)
             assert b[i].success == s.success and b[i].reason == s.reason
             assert b.iterations[i] == s.iterations and b.restarts_used[i] == s.restarts_used
             assert b.position_error[i] == s.position_error
+
+
+def test_batch_solves_what_the_numerical_solver_misses_by_the_closed_form() -> None:
+    # One LM iteration and no restart: the numerical solver fails most of these reachable targets, the closed form
+    # (FANUC: a spherical wrist) solves every one; each row is then the single call's (method 'auto') answer.
+    r = robot("fanuc.yaml")
+    T = fk(r, random_q(r, np.random.default_rng(7), 40))
+    numerical = [single(r, t, max_iter=1, restarts=0, method="numerical") for t in T]
+    assert sum(not s.success for s in numerical) >= 20
+    b = ik(r, T, max_iter=1, restarts=0)
+    assert isinstance(b, BatchIKResult) and b.success.all()
+    for i, s in enumerate(numerical):
+        expected = s if s.success else single(r, T[i], max_iter=1, restarts=0)
+        np.testing.assert_array_equal(b.q[i], expected.q)
+        assert b.iterations[i] == expected.iterations and b.reasons[i] == ""
+        pe, re = residual(r, b.q[i], T[i])
+        assert pe <= TOL and re <= TOL and r.within_limits(b.q[i])
 
 
 def test_same_seed_same_result_other_seed_still_correct() -> None:
@@ -328,7 +347,11 @@ def test_batch_on_threads_equals_one_thread_and_single() -> None:
     np.testing.assert_array_equal(one.q, many.q)
     assert one.reasons == many.reasons
     for i in (0, 17, 50, 95):
-        np.testing.assert_array_equal(many.q[i], single(r, T[i], restarts=3, method="numerical").q)
+        s = single(r, T[i], restarts=3, method="numerical")
+        if not s.success:  # beyond reach (17): the single call's closed-form answer and reason
+            s = single(r, T[i], restarts=3)
+        np.testing.assert_array_equal(many.q[i], s.q)
+        assert many.reasons[i] == s.reason
 
 
 def test_non_finite_inputs_are_errors() -> None:

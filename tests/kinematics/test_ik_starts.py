@@ -48,11 +48,15 @@ def test_start_table_is_home_then_starts_inside_the_limits(name: str) -> None:
     assert all(r.within_limits(q) for q in Q)
     np.testing.assert_allclose(T, fk(r, Q)[:, :3, :], atol=1e-12)  # the poses are the starts' fk
     np.testing.assert_array_equal(_start_table.__wrapped__(r), _start_table(r))  # a fixed seed: the same table
-    # drawn from the middle half of each range (home aside)
+    # drawn from the middle half of each range a joint is clamped to, from one turn about the middle of a range that
+    # covers a turn or more (home aside)
     lo, hi = r.qlim[:, 0], r.qlim[:, 1]
     finite = np.isfinite(lo) & np.isfinite(hi)
     mid, half = (lo + hi) / 2, (hi - lo) / 2
-    assert np.all(np.abs(Q[1:, finite] - mid[finite]) <= 0.5 * half[finite] + 1e-12)
+    turns = np.asarray(r.is_revolute) & (hi - lo >= 2 * math.pi)
+    part = np.where(turns, math.pi, 0.5 * half)
+    assert np.all(np.abs(Q[1:, finite] - mid[finite]) <= part[finite] + 1e-12)
+    assert np.all(np.abs(Q[1:, ~finite]) <= math.pi + 1e-12)
 
 
 @pytest.mark.parametrize("k", [0, 5, 17, START_TABLE - 1])
@@ -103,7 +107,26 @@ def test_cold_start_is_the_entry_of_lowest_masked_cost(name: str, mask: list[flo
 )
 def test_cold_tail_random_reachable_targets(name: str, first_ok: float, p99_iterations: float) -> None:
     # 400 seeded random reachable targets, cold: every one verified, most on the first attempt, a bounded tail.
-    r = robot(name)
+    check_cold_tail(robot(name), first_ok, p99_iterations)
+
+
+def test_cold_tail_of_an_arm_whose_joints_turn_once(tmp_path: Path) -> None:
+    # The toolbox's own UR5 (roboticstoolbox.models.DH.UR5) limits every joint to ±180°: one whole turn, so the start
+    # table must cover the whole turn, not the middle half's ±90° (half the arm's poses). The same 400 targets,
+    # numbers measured 2026-12-18: first attempt 78.8% -> 81.3%, LM-iteration p99 108 -> 57 (robots/ur5.yaml's
+    # ±360°: 61).
+    text = (ROBOTS_DIR / "ur5.yaml").read_text(encoding="utf-8")
+    assert text.count("qlim: [-360, 360]") == 6
+    path = tmp_path / "ur5_180.yaml"
+    path.write_text(text.replace("qlim: [-360, 360]", "qlim: [-180, 180]"), encoding="utf-8")
+    r: Robot = load_robot(path)
+    Q, _ = table(r)
+    assert np.all(np.abs(Q) <= math.pi)
+    assert np.all(np.abs(Q[1:]).max(axis=0) > 0.75 * math.pi)  # beyond the middle half on every joint
+    check_cold_tail(r, 0.80, 75)
+
+
+def check_cold_tail(r: Robot, first_ok: float, p99_iterations: float) -> None:
     T = random_targets(r, 11, 400)
     res = [ik(r, t) for t in T]
     assert all(isinstance(x, IKResult) and x.success for x in res)
