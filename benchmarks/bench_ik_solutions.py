@@ -10,7 +10,9 @@ For each robot, N targets T = fk(q) with q uniform inside the limits; every answ
   target, so that the machine's load hits both alike.
 - Pendant ik_solutions: every solution of the target, one call per target; success = the q the target came from is
   among them (1e-9), and every solution verified. "+ read" times the call and reading every Solution object (they
-  are built on first access: ik_analytic.SolutionRows).
+  are built on first access: ik_analytic.SolutionRows). Every row's calls run back to back, the checks after the
+  timed loop: checking each answer between two calls (numpy's fk on its solutions) evicts the solver's code and data
+  from the CPU caches and tripled the median per call (2026-12-18, Puma: 23 -> 82 µs), a cost of the benchmark.
 - rtb ETS.ik_LM (C++, tol ½·1e-18 on ½|e|², so |e| <= 1e-9, joint limits on), cold (no q0).
 - rtb Puma560().ikine_a (its own model; closed form for one configuration), on the Puma only: its configuration
   'lun'... is the one of the true q (each of the 8 is timed alike); success = its answer verified by its own fkine.
@@ -82,10 +84,13 @@ def bench(name: str, N: int, rng: np.random.Generator) -> None:
     if sols.method == "closed form":
         ok = np.empty(N, dtype=bool)
         counts = np.empty(N, dtype=int)
-        for k in range(N):
+        results = []
+        for k in range(N):  # calls back to back, as the toolbox's rows below; checked after the timed loop
             t0 = time.perf_counter()
             sols = ik_solutions(robot, T[k], q_current=q_true[k])
             t[k] = time.perf_counter() - t0
+            results.append(sols)
+        for k, sols in enumerate(results):
             qs = np.array([s.q for s in sols]).reshape(-1, robot.n)
             counts[k] = len(qs)
             found = len(qs) and np.min(np.max(np.abs(qs - q_true[k]), axis=1)) <= TOL
