@@ -63,8 +63,9 @@ class IKResult:
     iterations: LM iterations over all attempts (0 when q0 already met the target or the closed form answered).
     restarts_used: restarts (start-table entries, then random starts). reason: a short sentence when success is False,
     '' otherwise.
-    config: the configuration of q on a closed-form geometry ('righty, elbow up, no flip'; see ik_geometry.Config),
-    '' where the geometry has none. method: 'closed form' or 'numerical'.
+    config: the configuration of q when the closed form answered ('righty, elbow up, no flip'; see ik_geometry.Config),
+    '' where the geometry has none or the numerical solver answered (method='numerical', a batch row: naming q costs
+    ~0.1 ms, more than the solve; configuration(robot, q) gives it). method: 'closed form' or 'numerical'.
     """
 
     q: Array
