@@ -240,7 +240,7 @@ def coriolis(D, q, qd, C):  # pragma: no cover - compiled
 
 @njit(cache=True, inline="always")
 def _accel_into(D, g, q, qd, tau, fric, S, M, V, fixed, out):  # pragma: no cover - compiled
-    """out (n,) <- M(q)⁻¹ (tau − rne(q, qd, 0)) by Cholesky; False when M(q) is not positive definite (a joint that
+    """out (n,) <- M(q)⁻¹ (tau − rne(q, qd, 0)) by LDLᵀ; False when M(q) is not positive definite (a joint that
     moves no mass). Scratch: S (nj, 27), M (n, n), V (4, max(n, 3)) zeroed, fixed (n,) all False."""
     n = q.shape[0]
     zero = V[0]
@@ -251,11 +251,12 @@ def _accel_into(D, g, q, qd, tau, fric, S, M, V, fixed, out):  # pragma: no cove
     for r in range(n):
         h[r] = tau[r] - h[r]
     _inertia_into(D, q, S, zero, e, col, M)
-    _factor(M, 0.0, fixed, M)
+    inv = col  # free after _inertia_into (e must stay zero): the factor's 1 / D
+    _factor(M, 0.0, fixed, M, inv, n)
     for r in range(n):
-        if M[r, r] <= 1e-290:  # _factor's stand-in for a pivot that is not positive
+        if not inv[r] < 1e290:  # _factor's stand-in for a pivot that is not positive (or D below 1e-290)
             return False
-    _backsolve(M, h, fixed, out)
+    _backsolve(M, inv, h, fixed, out, n)
     return True
 
 

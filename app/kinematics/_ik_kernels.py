@@ -160,54 +160,67 @@ def _project(q, L):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _factor(A, lam, fixed, M):  # pragma: no cover - compiled
-    """M (n, n) <- the Cholesky factor C (lower triangle) of A + lam·I with the `fixed` coordinates' rows and columns
-    replaced by the identity, so that a solve holds them (Δq_j = 0)."""
-    n = A.shape[0]
-    for i in range(n):
-        for j in range(n):
-            M[i, j] = 0.0 if (fixed[i] or fixed[j]) else A[i, j]
-        M[i, i] = 1.0 if fixed[i] else A[i, i] + lam
+def _factor(A, lam, fixed, M, inv, n):  # pragma: no cover - compiled
+    """The LDLᵀ factorisation of A + lam·I (n, n), A's upper triangle read (A may be M itself), with the `fixed`
+    coordinates' rows and columns replaced by the identity's, so that a solve holds them (Δq_j = 0): M (n, n) <- L
+    below the diagonal (unit diagonal, not stored) and L·D above it; inv (n,) <- 1 / D (0 for a fixed coordinate,
+    1e300 for a pivot that is not positive).
+
+    n is the size, passed as a constant where the caller knows it (6, 7): the loops then unroll. No square roots and
+    one division a column, where a Cholesky factor takes a square root and a division a column and divisions in
+    the solves (measured 2026-12-18, 6 × 6, numba loop, thread CPU: factor 313 -> 132 ns, solve 143 -> 45 ns)."""
     for j in range(n):
-        s = M[j, j]
+        if fixed[j]:
+            for i in range(j + 1, n):
+                M[i, j] = 0.0
+                M[j, i] = 0.0
+            inv[j] = 0.0
+            continue
+        d = A[j, j] + lam
         for k in range(j):
-            s -= M[j, k] * M[j, k]
-        d = math.sqrt(s) if s > 0.0 else 1e-300
-        M[j, j] = d
+            d -= M[j, k] * M[k, j]
+        r = 1.0 / d if d > 0.0 else 1e300
+        inv[j] = r
         for i in range(j + 1, n):
-            s = M[i, j]
+            if fixed[i]:
+                M[j, i] = 0.0
+                M[i, j] = 0.0
+                continue
+            t = A[j, i]
             for k in range(j):
-                s -= M[i, k] * M[j, k]
-            M[i, j] = s / d
+                t -= M[i, k] * M[k, j]
+            M[j, i] = t
+            M[i, j] = t * r
 
 
 @njit(cache=True, inline="always")
-def _backsolve(M, g, fixed, x):  # pragma: no cover - compiled
-    """x (n,) <- (C·Cᵀ)⁻¹ g for the factor from _factor (fixed coordinates get 0)."""
-    n = g.shape[0]
+def _backsolve(M, inv, g, fixed, x, n):  # pragma: no cover - compiled
+    """x (n,) <- (L·D·Lᵀ)⁻¹ g for the factor from _factor (M, inv); fixed coordinates get 0."""
     for i in range(n):
         s = 0.0 if fixed[i] else g[i]
         for k in range(i):
             s -= M[i, k] * x[k]
-        x[i] = s / M[i, i]
+        x[i] = s
     for i in range(n - 1, -1, -1):
-        s = x[i]
+        s = x[i] * inv[i]
         for k in range(i + 1, n):
             s -= M[k, i] * x[k]
-        x[i] = s / M[i, i]
+        x[i] = s
 
 
 @njit(cache=True, inline="always")
-def _normal_eq(J, e, w, A, g, WJ):  # pragma: no cover - compiled
-    """A (n, n) <- Jᵀ W J, g (n,) <- Jᵀ W e over the kept rows; returns mean(diag A). WJ (6, n) scratch <- W · J.
+def _normal_eq(J, e, w, A, g, WJ, n):  # pragma: no cover - compiled
+    """A (n, n) upper triangle <- Jᵀ W J, g (n,) <- Jᵀ W e over the kept rows; returns mean(diag A). WJ (6, n)
+    scratch <- W · J. n as in _factor (a constant where the caller knows it).
 
     A row the mask drops (w = 0) adds exact zeros (J and e are finite), so each sum is the one over the kept rows,
     the same products in the same order, bit for bit; without a branch in the inner loops they compile to straight
-    code (measured 2026-12-17, 6 joints: 486 -> 421 ns, 7 joints 629 -> 526 ns)."""
-    n = g.shape[0]
+    code (measured 2026-12-17, 6 joints: 486 -> 421 ns, 7 joints 629 -> 526 ns). Only the upper triangle is
+    written (_factor reads no other); a constant n: 344 -> 214 ns (2026-12-18, 6 joints)."""
     for r in range(6):
+        wr = w[r]
         for i in range(n):
-            WJ[r, i] = w[r] * J[r, i]
+            WJ[r, i] = wr * J[r, i]
     tr = 0.0
     for i in range(n):
         s = 0.0
@@ -219,9 +232,36 @@ def _normal_eq(J, e, w, A, g, WJ):  # pragma: no cover - compiled
             for r in range(6):
                 s += WJ[r, i] * J[r, j]
             A[i, j] = s
-            A[j, i] = s
         tr += A[i, i]
     return tr / n
+
+
+@njit(cache=True, inline="always")
+def _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, n):  # pragma: no cover - compiled
+    """dq (n,) <- the damped step (JᵀWJ + λI) dq = JᵀWe, λ = mu · mean(diag JᵀWJ), under the active set of limits;
+    A, g (and the returned mean diagonal) formed again only when the point moved since (else `scale` is theirs).
+
+    Active set: a coordinate at a limit whose step points outwards is held, and the step solved again, so limits act
+    during the iteration instead of truncating a step computed without them. n as in _factor."""
+    if moved:
+        scale = _normal_eq(J, e, w, A, g, WJ, n)
+        if not scale > 0.0:
+            scale = 1.0
+    lam = mu * scale
+    for j in range(n):
+        fixed[j] = False
+    for _ in range(n + 1):
+        _factor(A, lam, fixed, M, inv, n)
+        _backsolve(M, inv, g, fixed, dq, n)
+        changed = False
+        for j in range(n):
+            if not fixed[j] and L[j, 2] == 0.0:
+                if (q[j] <= L[j, 0] and dq[j] < 0.0) or (q[j] >= L[j, 1] and dq[j] > 0.0):
+                    fixed[j] = True
+                    changed = True
+        if not changed:
+            break
+    return scale
 
 
 @njit(cache=True, inline="always")
@@ -280,7 +320,7 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far):
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping,
     far the cost above which the short stall window applies (np.inf: never).
 
-    Scratch, allocated once per target: Wv (6, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
+    Scratch, allocated once per target: Wv (7, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
     _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
 
     No geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885): its probe (one more pose, rotation log and
@@ -296,6 +336,7 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far):
     g = Wv[0, :n]
     dq = Wv[1, :n]
     qn = Wv[2, :n]
+    inv = Wv[6, :n]
     _pose(C, P, path, q, T, axes, orig)
     _log_err(Tt, T, e)
     pe, re, cost = _norms(e, w)
@@ -311,27 +352,14 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far):
     scale = 1.0
     while it < max_iter:
         it += 1
-        if moved:
-            scale = _normal_eq(J, e, w, A, g, WJ)
-            if not scale > 0.0:
-                scale = 1.0
-            moved = False
-        lam = mu * scale
-        # Active set: a coordinate at a limit whose step points outwards is held, and the step solved again, so
-        # limits act during the iteration instead of truncating a step computed without them.
-        for j in range(n):
-            fixed[j] = False
-        for _ in range(n + 1):
-            _factor(A, lam, fixed, M)
-            _backsolve(M, g, fixed, dq)
-            changed = False
-            for j in range(n):
-                if not fixed[j] and L[j, 2] == 0.0:
-                    if (q[j] <= L[j, 0] and dq[j] < 0.0) or (q[j] >= L[j, 1] and dq[j] > 0.0):
-                        fixed[j] = True
-                        changed = True
-            if not changed:
-                break
+        # the linear algebra with n a constant for the common sizes: its loops unroll (see _factor)
+        if n == 6:
+            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, 6)
+        elif n == 7:
+            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, 7)
+        else:
+            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, n)
+        moved = False
         # Far from the solution a Gauss–Newton step can swing a joint by radians into another basin of the error;
         # capping the largest joint step keeps the attempt near its start (fewer stalls at limits, measured).
         big = 0.0
@@ -468,7 +496,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     q = np.empty(n)
     best = np.empty(n)
     k = path.shape[0]
-    Wv = np.empty((6, max(n, 6)))
+    Wv = np.empty((7, max(n, 6)))
     Wm = _scratch(n, k)
     _merge(P, path, BT, Wm[3])
     fixed = np.zeros(n, dtype=np.bool_)
