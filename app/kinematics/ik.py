@@ -8,7 +8,7 @@ sec. 10.3), so the finish is close to Gauss–Newton and quadratic. Joint limits
 at a limit whose step points outwards is held and the step solved again, every step is projected into the limits
 (revolute joints whose range covers a full turn wrap by 2π, prismatic joints never wrap, continuous joints are free).
 A cold solve starts from the entry of a fixed per-robot table of starts (home and 31 configurations drawn once from the
-middle half of each limited joint's range and from a whole turn of a joint that turns fully, _start_table) whose pose
+middle 70% of each limited joint's range and from a whole turn of a joint that turns fully, _start_table) whose pose
 is nearest the target; a start that stalls is followed
 by restarts from 8 of the table's entries (near the target's pose and far from the starts tried), then by random
 ones inside the limits from a seeded generator (splitmix64 in the kernel, so a batch needs no per-target numpy
@@ -243,6 +243,7 @@ def _pack_single(P: Array, path: NDArray[np.int64], BT: Array, L: Array, S: Arra
 
 
 START_TABLE = 32  # entries of a robot's start table (home and 31 drawn ones)
+_TABLE_PART = 0.7  # the fraction of a clamped joint's range the table draws from, about its middle
 
 
 @lru_cache(maxsize=256)
@@ -250,9 +251,16 @@ def _start_table(robot: Robot) -> Array:
     """The robot's start table for the kernels, flat (K·(n + 12),): K starts [rad | m] (home moved into the limits,
     then START_TABLE − 1 configurations drawn with a fixed seed), then their tool poses (the top 3 × 4 of fk each).
 
-    A joint the limits clamp is drawn from the middle half of its range: a start far from the limits stalls less often
-    than a uniform random one (measured: 64% of LM attempts succeed from such starts on the Stanford arm against 46%
-    from uniform ones). A revolute joint whose range covers a full turn (the solver wraps it, limit mode 1) or that is
+    A joint the limits clamp is drawn from the middle 70% of its range: a start far from the limits stalls less often
+    than a uniform random one (measured: 64% of LM attempts succeed from middle-half starts on the Stanford arm against
+    46% from uniform ones), but a target near a limit (the Puma's q2, q3 near theirs: 70% of its hardest 1% of targets)
+    then had no entry near it and waited for the random restarts. Measured 2026-12-18 (ik_batch, 10,000 targets, seeds
+    0 / 1, LM-iteration p99): the middle half gave the Puma 132 / 160, Stanford 61 / 67, Panda 124 / 119; the middle
+    70% 110 / 116, 53 / 54, 110 / 114 (the mean within ±1 iteration, all solved; the table drawn with seeds 1 and 2
+    instead: 103-128 against 129-155, 48-58 against 59-79, 91-107 against 100-119). 80% or more: worse means (the
+    uniform range: Stanford 82 / 85). 48 entries helped the Panda more (93 / 89) but each restart's ordering costs more
+    (UR5 p99 time +15%, its iterations unchanged). UR5 and FANUC (every joint turns fully) have the same table.
+    A revolute joint whose range covers a full turn (the solver wraps it, limit mode 1) or that is
     continuous has no limit to stay away from: it is drawn from one whole turn about its range's middle (±π for a
     continuous one), which the middle half of a ±180° range would cut to ±90°, half the arm's poses. Measured
     2026-12-18 (3,000 targets, cold numerical solves, LM-iteration p95 / p99): the toolbox's UR5 (±180° on every
@@ -262,8 +270,8 @@ def _start_table(robot: Robot) -> Array:
     L, home = _limits(robot)
     lim = sampling_range(robot.qlim)
     mid = lim.mean(axis=1)
-    # the fraction of the range drawn from: half, or one turn of a joint that turns fully (its range >= 2π)
-    part = np.where(L[:, 2] == 0.0, 0.5, 2 * math.pi / (lim[:, 1] - lim[:, 0]))
+    # the fraction of the range drawn from: _TABLE_PART, or one turn of a joint that turns fully (its range >= 2π)
+    part = np.where(L[:, 2] == 0.0, _TABLE_PART, 2 * math.pi / (lim[:, 1] - lim[:, 0]))
     rng = np.random.default_rng(0)
     Q = mid + part * (rng.uniform(lim[:, 0], lim[:, 1], size=(START_TABLE, robot.n)) - mid)
     Q[0] = home

@@ -48,13 +48,13 @@ def test_start_table_is_home_then_starts_inside_the_limits(name: str) -> None:
     assert all(r.within_limits(q) for q in Q)
     np.testing.assert_allclose(T, fk(r, Q)[:, :3, :], atol=1e-12)  # the poses are the starts' fk
     np.testing.assert_array_equal(_start_table.__wrapped__(r), _start_table(r))  # a fixed seed: the same table
-    # drawn from the middle half of each range a joint is clamped to, from one turn about the middle of a range that
+    # drawn from the middle 70% of each range a joint is clamped to, from one turn about the middle of a range that
     # covers a turn or more (home aside)
     lo, hi = r.qlim[:, 0], r.qlim[:, 1]
     finite = np.isfinite(lo) & np.isfinite(hi)
     mid, half = (lo + hi) / 2, (hi - lo) / 2
     turns = np.asarray(r.is_revolute) & (hi - lo >= 2 * math.pi)
-    part = np.where(turns, math.pi, 0.5 * half)
+    part = np.where(turns, math.pi, 0.7 * half)
     assert np.all(np.abs(Q[1:, finite] - mid[finite]) <= part[finite] + 1e-12)
     assert np.all(np.abs(Q[1:, ~finite]) <= math.pi + 1e-12)
 
@@ -103,7 +103,10 @@ def test_cold_start_is_the_entry_of_lowest_masked_cost(name: str, mask: list[flo
     # 145 / 148 -> 140 / 116, and an iteration costs less: docs/benchmarks.md)
     # with the short stall window on a cold solve's table restarts (the first attempt keeps the long one): first
     # attempt 85.8%, 77.8%, 75.5%; p99 85, 61, 173 (10,000 targets, seeds 0 / 1: 61 / 67, 62 / 63, 124 / 119)
-    [("stanford.yaml", 0.84, 100), ("ur5.yaml", 0.76, 75), ("panda.yaml", 0.74, 200)],
+    # with the table drawn from the middle 70% of each clamped range (2026-12-18; UR5's joints turn fully, its table
+    # is unchanged): first attempt 78.0%, 77.8%, 68.5% (starts nearer the limits stall more often on the first
+    # attempt); p99 78, 61, 145 (10,000 targets, seeds 0 / 1: 53 / 54, 62 / 63, 110 / 114)
+    [("stanford.yaml", 0.76, 100), ("ur5.yaml", 0.76, 75), ("panda.yaml", 0.66, 200)],
 )
 def test_cold_tail_random_reachable_targets(name: str, first_ok: float, p99_iterations: float) -> None:
     # 400 seeded random reachable targets, cold: every one verified, most on the first attempt, a bounded tail.
