@@ -17,6 +17,7 @@ from app.kinematics import Robot
 from app.kinematics.shapes import CollisionShape, MeshData
 from app.robotfile.collision import BASE_NAME
 from app.robotfile.scene import Scene
+from app.robotfile.xacro_in import is_urdf_source
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,7 +74,7 @@ def link_names(robot: Robot) -> list[str]:
 
 def robot_parts(robot: Robot, index: int = 0, prefix: str = "", mesh_root: str | None = None) -> list[Part]:
     """The links of `robot` (frames 0 .. nj) that have shapes, named prefix + link name."""
-    is_urdf = robot.source is not None and robot.source.lower().endswith(".urdf")
+    is_urdf = is_urdf_source(robot.source)
     fallback = _urdf(robot, mesh_root) if is_urdf else _drawn(robot)
     out = []
     for frame, name in enumerate(link_names(robot)):

@@ -15,7 +15,7 @@ def add_parser(sub: argparse._SubParsersAction, name: str) -> None:
         "sidecars *.pendant.yaml); print one line per file. A program for a robot with torque limits (tau_max) is "
         "planned and fails at the first sample past them. Exit code 1 if any file is invalid.",
     )
-    p.add_argument("files", nargs="+", metavar="FILE", help="robot (.yaml), scene (.yaml) or URDF (.urdf) files")
+    p.add_argument("files", nargs="+", metavar="FILE", help="robot (.yaml), scene (.yaml), URDF (.urdf) or xacro files")
     p.set_defaults(run=run)
 
 
@@ -44,7 +44,8 @@ def _check_companion(path: str) -> str | None:
 
         from app.robotfile.urdf import default_tip
 
-        urdf = Path(path[: -len(".pendant.yaml")] + ".urdf")
+        stem = path[: -len(".pendant.yaml")]
+        urdf = next((Path(stem + s) for s in (".urdf", ".xacro") if Path(stem + s).is_file()), Path(stem + ".urdf"))
         return f"{path}: ok: URDF sidecar, tool link {default_tip(urdf)}"
     return None
 
@@ -52,11 +53,12 @@ def _check_companion(path: str) -> str | None:
 def _mesh_warnings(scene) -> list[ValueError]:
     """The meshes of the scene's URDF robots that cannot be found or read (each a RobotFileError naming file:line)."""
     from app.robotfile.urdf_visuals import urdf_visuals
+    from app.robotfile.xacro_in import is_urdf_source
 
     out: list[ValueError] = []
     for r in scene.robots:
         source = r.robot.source
-        if source is not None and source.lower().endswith(".urdf"):
+        if is_urdf_source(source):
             out += urdf_visuals(source).warnings
     return out
 
@@ -64,6 +66,7 @@ def _mesh_warnings(scene) -> list[ValueError]:
 def run(args: argparse.Namespace) -> int:
     from app.robotfile import load_scene
     from app.robotfile.errors import RobotFileError
+    from app.robotfile.xacro_in import is_urdf_source
 
     failed = 0
     for path in args.files:
@@ -88,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
             rows = " ".join(a for a, m in zip(("x", "y", "z", "rx", "ry", "rz"), r.robot.task_mask) if m)
             how = "derived from the Jacobian" if r.robot.task_mask_derived else "the file's ik_mask"
             print(f"  {r.name}: task rows {rows or 'none'} ({how})")
-        if str(path).lower().endswith(".urdf"):
+        if is_urdf_source(path):
             from app.robotfile.urdf import default_tip, tip_candidates
 
             candidates = ", ".join(tip_candidates(path)) or "none (no joint moves)"

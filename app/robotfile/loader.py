@@ -342,17 +342,18 @@ def robot_from_yaml(
     return robot_from_node(compose(text, file), default_name=default_name, source=source)
 
 
-SUFFIXES = (".yaml", ".yml", ".urdf")
+SUFFIXES = (".yaml", ".yml", ".urdf", ".xacro")
 
 
 def load_robot(path: str | os.PathLike[str]) -> Robot:
-    """Load a robot file: .yaml/.yml (this format) or .urdf (app.robotfile.urdf). Model in SI (m, rad).
+    """Load a robot file: .yaml/.yml (this format), .urdf (app.robotfile.urdf) or .xacro (expanded to URDF first,
+    app.robotfile.xacro_in). Model in SI (m, rad).
 
     Raises RobotFileError (a ValueError) naming file:line, the key path and the fix.
     """
     file = str(path)
     suffix = Path(path).suffix.lower()
-    if suffix == ".urdf":
+    if suffix in (".urdf", ".xacro"):
         return _load_urdf(path)
     if suffix not in (".yaml", ".yml"):
         raise RobotFileError(

@@ -519,12 +519,12 @@ def scene_from_yaml(text: str, file: str = "<text>", base_dir: str | os.PathLike
 
 
 def load_scene(path: str | os.PathLike[str]) -> Scene:
-    """Load a scene file, or a plain robot file (.yaml/.yml/.urdf) as a scene of one robot. SI units.
+    """Load a scene file, or a plain robot file (.yaml/.yml/.urdf/.xacro) as a scene of one robot. SI units.
 
     Raises RobotFileError naming file:line and the key path."""
     file = str(path)
     p = Path(path)
-    if p.suffix.lower() == ".urdf":
+    if p.suffix.lower() in (".urdf", ".xacro"):
         from .urdf import read_urdf
 
         robot, warnings = read_urdf(p)

@@ -23,9 +23,10 @@ from ..kinematics.chain import Array, Joint, Mimic, Robot, Units
 from ..kinematics.transforms import homogeneous, rpy_to_matrix
 from .errors import RobotFileError, register
 from .urdf_dynamics import joint_dynamics, read_inertial, read_joint_drive
+from .xacro_in import SIDECAR_SUFFIX, expand
+from .xacro_in import SUFFIX as XACRO_SUFFIX
 
-SIDECAR_SUFFIX = ".pendant.yaml"
-SIDECAR_KEYS = ("tip",)
+SIDECAR_KEYS = ("tip", "xacro_args")
 # Speed limits given to imported joints whose <limit> has no velocity [rad/s | m/s].
 DEFAULT_QD_REVOLUTE = math.pi
 DEFAULT_QD_PRISMATIC = 0.5
@@ -38,7 +39,8 @@ DEFAULT_PRISMATIC_TRAVEL = 0.1
 # duplicate_name, qlim_order, yaml_syntax, unknown_key, wrong_type, file_unreadable).
 URDF_TEMPLATES: dict[str, str] = {
     "urdf_xml": "not well-formed XML: {reason}",
-    "urdf_xacro": "this is a xacro file; expand it first: xacro {name} > robot.urdf",
+    "urdf_xacro": "this is a xacro file; name it .xacro (Pendant expands those) or expand it: "
+    "xacro {name} > robot.urdf",
     "urdf_root": "the root element must be <robot>, got <{tag}>",
     "urdf_missing_attr": "missing attribute '{attr}'",
     "urdf_numbers": '{attr}="{text}": expected {count} finite number(s)',
@@ -140,11 +142,17 @@ class _Parser:
 
     def __init__(self, path: Path) -> None:
         self.path = path
+        # a .xacro is read as the URDF it expands to; its elements' lines are the expansion's, so none is named
+        self.expanded = path.suffix.lower() == XACRO_SUFFIX
         self.materials: dict[str, tuple[float, float, float, float]] = {}
         self.warnings: list[RobotFileError] = []
 
+    def line(self, el: Any) -> int | None:
+        """The element's line in the file (None in an expanded xacro: its lines are the expansion's)."""
+        return None if self.expanded or el is None else getattr(el, "sourceline", None)
+
     def fail(self, el: Any, code: str, **params: Any) -> RobotFileError:
-        return _error(code, self.path, getattr(el, "sourceline", None), _describe(el), **params)
+        return _error(code, self.path, self.line(el), _describe(el), **params)
 
     def floats(self, el: Any, attr: str, n: int, default: str | None = None) -> tuple[float, ...]:
         text = el.get(attr, default)
@@ -209,12 +217,12 @@ class _Parser:
     def link(self, el: Any) -> _ULink:
         name = self.name(el)
         visuals = tuple(
-            UrdfElement(self.origin(v), self.geometry(v), self.color(v), v.sourceline) for v in el.findall("visual")
+            UrdfElement(self.origin(v), self.geometry(v), self.color(v), self.line(v)) for v in el.findall("visual")
         )
         collisions = tuple(
-            UrdfElement(self.origin(v), self.geometry(v), None, v.sourceline) for v in el.findall("collision")
+            UrdfElement(self.origin(v), self.geometry(v), None, self.line(v)) for v in el.findall("collision")
         )
-        return _ULink(name, el.sourceline, visuals, collisions, read_inertial(self, el))
+        return _ULink(name, self.line(el), visuals, collisions, read_inertial(self, el))
 
     def joint(self, el: Any) -> _UJoint:
         name = self.name(el)
@@ -253,14 +261,18 @@ class _Parser:
             mimic = (str(m.get("joint")), 1.0 if mult is None else mult, 0.0 if off is None else off)
         return _UJoint(
             name, jtype, ends[0], ends[1], self.origin(el), axis, lower, upper, velocity, lim is not None, mimic,
-            el.sourceline, None if m is None else m.sourceline, read_joint_drive(self, el),
+            self.line(el), self.line(m), read_joint_drive(self, el),
         )  # fmt: skip
 
     def parse(self) -> _UModel:
         from lxml import etree
 
         try:
-            root = etree.parse(str(self.path), etree.XMLParser(remove_comments=True)).getroot()
+            if self.expanded:
+                xml = expand(self.path, _sidecar(self.path).get("xacro_args", {}))
+                root = etree.fromstring(xml, etree.XMLParser(remove_comments=True))
+            else:
+                root = etree.parse(str(self.path), etree.XMLParser(remove_comments=True)).getroot()
         except OSError as e:
             raise _error("file_unreadable", self.path, reason=str(e)) from None
         except etree.XMLSyntaxError as e:
@@ -372,10 +384,12 @@ def _build_tree(model: _UModel) -> _Tree:
     return _Tree(model, tuple(order), tuple(parents), tuple(origins), link_frame, depth)
 
 
-def _sidecar_tip(path: Path) -> str | None:
+def _sidecar(path: Path) -> dict[str, Any]:
+    """The keys of `<stem>.pendant.yaml` beside a URDF or xacro file ({} without one), checked: tip (a link name),
+    xacro_args (a mapping of the xacro file's argument names to values, as `xacro FILE name:=value` takes them)."""
     side = path.with_suffix(SIDECAR_SUFFIX)
     if not side.is_file():
-        return None
+        return {}
     import yaml
 
     try:
@@ -391,6 +405,18 @@ def _sidecar_tip(path: Path) -> str | None:
     tip = data.get("tip")
     if tip is not None and not isinstance(tip, str):
         raise _error("wrong_type", side, element="tip", expected="a link name", got=type(tip).__name__)
+    args = data.get("xacro_args", {})
+    if not isinstance(args, dict) or not all(
+        isinstance(k, str) and isinstance(v, (str, int, float, bool)) for k, v in args.items()
+    ):
+        raise _error(
+            "wrong_type", side, element="xacro_args", expected="a mapping such as 'robot_model: ur5'", got=repr(args)
+        )
+    return {"tip": tip, "xacro_args": {k: str(v).lower() if isinstance(v, bool) else str(v) for k, v in args.items()}}
+
+
+def _sidecar_tip(path: Path) -> str | None:
+    tip: str | None = _sidecar(path).get("tip")
     return tip
 
 

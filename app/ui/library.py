@@ -20,11 +20,12 @@ from pathlib import Path
 from app.robotfile import load_scene
 from app.robotfile.errors import RobotFileError
 from app.robotfile.scene import Scene
+from app.robotfile.xacro_in import URDF_SUFFIXES, defines_a_robot
 
 from .meshes import MeshCache
 from .scene import PALETTE, is_urdf
 
-SUFFIXES = (".yaml", ".yml", ".urdf")
+SUFFIXES = (".yaml", ".yml", *URDF_SUFFIXES)
 
 
 @dataclass
@@ -83,9 +84,7 @@ class Library:
         used: set[str] = set()
         for root in self.roots:
             if root.is_dir():
-                files = sorted(
-                    p for p in root.rglob("*") if p.suffix.lower() in SUFFIXES and not _is_sidecar(p) and p.is_file()
-                )
+                files = sorted(p for p in root.rglob("*") if p.suffix.lower() in SUFFIXES and _is_robot(p))
             else:
                 files = [root] if root.exists() else []
             for path in files:
@@ -247,6 +246,14 @@ class Library:
             if self.entries[k].scene is not None:
                 return k
         return keys[0] if keys else None
+
+
+def _is_robot(path: Path) -> bool:
+    """A file of a folder that the picker lists: not a sidecar, and not one of the macro files a xacro robot includes
+    (a ROS package's urdf/ folder holds both; xacro_in.defines_a_robot)."""
+    if _is_sidecar(path) or not path.is_file():
+        return False
+    return path.suffix.lower() != ".xacro" or defines_a_robot(path)
 
 
 def _is_sidecar(path: Path) -> bool:

@@ -19,6 +19,7 @@ from app.kinematics import Robot, convert, fk_frames
 from app.kinematics.poses import compose_poses, frame_poses
 from app.kinematics.transforms import matrix_to_quat
 from app.robotfile.scene import Body, Scene
+from app.robotfile.xacro_in import is_urdf_source
 
 from .i18n import Translator
 from .labels import NAME_ANCHOR, NAME_SCALE, ROW_ANCHOR, Kind, View, group_lines, groups
@@ -475,7 +476,7 @@ class SceneView:
 
 def is_urdf(robot: Robot) -> bool:
     """True for a robot read from a URDF file (it is drawn with its own meshes)."""
-    return robot.source is not None and robot.source.lower().endswith(".urdf")
+    return is_urdf_source(robot.source)
 
 
 def floor_level(scene: Scene) -> float:

@@ -717,9 +717,10 @@ def test_every_code_is_tested_or_scene_only() -> None:
     from app.robotfile.collision import COLLISION_TEMPLATES  # the collision keys (tested in test_collision_keys.py)
     from app.robotfile.dynamics import DYNAMICS_TEMPLATES  # the dynamics keys (tested in test_dynamics_keys.py)
     from app.robotfile.urdf_dynamics import URDF_DYNAMICS_TEMPLATES  # URDF <inertial> (test_urdf_dynamics.py)
+    from app.robotfile.xacro_in import XACRO_TEMPLATES  # xacro expansion (test_xacro.py)
 
     ours = set(TEMPLATES) - set(URDF_TEMPLATES) - set(MATLAB_TEMPLATES) - set(PROGRAM_TEMPLATES)
-    ours -= set(COLLISION_TEMPLATES) | set(DYNAMICS_TEMPLATES) | set(URDF_DYNAMICS_TEMPLATES)
+    ours -= set(COLLISION_TEMPLATES) | set(DYNAMICS_TEMPLATES) | set(URDF_DYNAMICS_TEMPLATES) | set(XACRO_TEMPLATES)
     assert ours <= tested_here | elsewhere, ours - tested_here - elsewhere
 
 

@@ -16,6 +16,7 @@ from app.ui.panels.readout import ReadoutPanel
 from app.ui.panels.teach import TeachPanel
 from app.ui.panels.view import ViewPanel
 from app.ui.server import PendantServer
+from app.ui.session import Session
 from app.ui.wsclient import WireClient
 
 from .conftest import ROBOTS, connect, wait_until
@@ -40,6 +41,20 @@ def _glb_colours(client: WireClient, node: str) -> np.ndarray:
 
 def _urdf_nodes(client: WireClient, tag: str = "/urdf") -> list[str]:
     return sorted(n for n, m in client.nodes.items() if tag in n and m["type"] == "GlbMessage")
+
+
+def _demo_arm_served(s: PendantServer, key: str) -> tuple[WireClient, Session]:
+    """A tab on the demo arm (tests/data/ros_ws) served under `key`: loaded without warnings, its four sliders, its
+    seven visuals drawn."""
+    assert s.library.wait_meshes(60)  # read on the library's own thread: a missing mesh would be listed now
+    entry = s.library.get(key)
+    assert entry is not None and entry.error is None and entry.warnings == ()
+    client, session = connect(s)
+    assert [sl.label for sl in session.panel(TeachPanel).groups[0].sliders] == [
+        "shoulder_pan (R, °)", "shoulder_lift (R, °)", "elbow (R, °)", "wrist (R, °)",
+    ]  # fmt: skip
+    assert client.wait_for(lambda: len(_urdf_nodes(client)) == 7)
+    return client, session
 
 
 def test_urdf_robot_loads_draws_and_jogs() -> None:
@@ -70,14 +85,7 @@ def test_serve_one_urdf_file_draws_its_package_meshes_with_their_colours(monkeyp
     monkeypatch.setenv("ROS_PACKAGE_PATH", str(DATA / "ros_extra"))
     s = PendantServer([DEMO], port=0, watch=False)
     try:
-        assert s.library.wait_meshes(60)  # read on the library's own thread: a missing mesh would be listed now
-        entry = s.library.get("demo_arm.urdf")
-        assert entry is not None and entry.error is None and entry.warnings == ()
-        client, session = connect(s)
-        assert [sl.label for sl in session.panel(TeachPanel).groups[0].sliders] == [
-            "shoulder_pan (R, °)", "shoulder_lift (R, °)", "elbow (R, °)", "wrist (R, °)",
-        ]  # fmt: skip
-        assert client.wait_for(lambda: len(_urdf_nodes(client)) == 7)
+        client, session = _demo_arm_served(s, "demo_arm.urdf")
         base, shoulder = "/pendant/r0/f0/urdf0", "/pendant/r0/f0/f1/urdf1"
         # base.dae's two COLLADA materials (make_meshes.py: DARK 0.2 0.21 0.23, GREY 0.78 0.79 0.8), as shown (8-bit
         # linear factors: within 0.01)
@@ -194,6 +202,28 @@ def test_mimic_of_a_missing_joint_gets_its_own_slider() -> None:
         labels = [sl.label for sl in session.panel(TeachPanel).groups[0].sliders]
         assert labels == ["palm_joint (P, m)", "right_joint (P, m)"]
         assert wait_until(lambda: "finger_joint_master" in session.panel(PickerPanel).warnings.content)
+        client.close()
+    finally:
+        s.stop()
+
+
+def test_a_xacro_package_is_served_as_it_is(monkeypatch: pytest.MonkeyPatch) -> None:
+    """`pendant serve pendant_demo_description/`: the picker lists the arm's URDF and its xacro (expanded on the server,
+    $(find) through the same package search as the meshes), not the macro file the xacro includes; the xacro arm
+    draws the same meshes as the URDF one."""
+    monkeypatch.setenv("ROS_PACKAGE_PATH", str(DATA / "ros_extra"))
+    s = PendantServer([DEMO.parent.parent], port=0, watch=False, default="urdf/demo_arm.urdf.xacro")
+    try:
+        assert s.library.keys() == ["urdf/demo_arm.urdf", "urdf/demo_arm.urdf.xacro"]
+        client, session = _demo_arm_served(s, "urdf/demo_arm.urdf.xacro")
+        blue_grey = [[0.16, 0.42, 0.75, 1], [0.78, 0.79, 0.8, 1]]  # shoulder.dae's own materials
+        np.testing.assert_allclose(_glb_colours(client, "/pendant/r0/f0/f1/urdf1"), blue_grey, atol=0.01, rtol=0)
+        client.set_gui(client.find_gui("shoulder_lift"), 40.0)
+        robot = session.snapshot.scene.robots[0].robot
+        assert wait_until(lambda: session.state.snapshot().q[0][1] == pytest.approx(np.radians(40)))
+        forearm = fk_frames(robot, session.state.snapshot().q[0])[3][:3, 3]
+        np.testing.assert_allclose(forearm, [0.3 * np.sin(np.radians(40)), 0, 0.17 + 0.3 * np.cos(np.radians(40))])
+        assert client.wait_drawn("/pendant/r0/f0/f1/f2/f3", forearm)
         client.close()
     finally:
         s.stop()

@@ -11,6 +11,7 @@ from app.kinematics import Robot, fk, fk_frames
 from app.kinematics.ik_analytic import label
 from app.kinematics.poses import frame_poses
 from app.kinematics.transforms import matrix_to_rpy
+from app.robotfile.xacro_in import is_urdf_source
 
 from ..state import Snapshot
 from .base import Panel, show
@@ -76,7 +77,7 @@ def frames_html(robot: Robot, q: np.ndarray, title: str) -> str:
     """Every frame of a robot with nothing to move, as a table: a URDF's links (name, xyz [m], RPY [°] in the world),
     otherwise its base and tool frames."""
     F = fk_frames(robot, q)
-    if robot.source is not None and robot.source.lower().endswith(".urdf"):
+    if robot.source is not None and is_urdf_source(robot.source):
         from app.robotfile.urdf import link_elements
 
         poses = [(lk.name, F[lk.frame] @ lk.T_frame_link) for lk in link_elements(robot.source)]
