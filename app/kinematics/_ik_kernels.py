@@ -420,13 +420,15 @@ def _nearest_turn(q, ref, L):  # pragma: no cover - compiled
 @njit(cache=True, inline="always")
 def _distance(a, b, L):  # pragma: no cover - compiled
     """|a − b| of two configurations (n,) [rad | m], the 2-norm of the SI values (as ik_solutions orders them), a
-    revolute joint that turns fully (limit mode 1 or 2) measured the shorter way round."""
+    revolute joint that turns fully (limit mode 1 or 2) measured the shorter way round: to the nearest multiple of 2π
+    by a floor, where a float % (a libm fmod call and a sign fix) made 8 restarts' ordering (_next_entry) cost 29-45
+    µs on the UR5, whose joints all turn fully, as much as ~20 LM iterations (2026-12-18, numba loop, thread CPU,
+    load 2.5-3.6, the two alternately: 29 / 45 -> 12 / 10 µs)."""
     s = 0.0
     for j in range(a.shape[0]):
-        d = abs(a[j] - b[j])
+        d = a[j] - b[j]
         if L[j, 3] == 1.0 and L[j, 2] != 0.0:
-            d = d % _TWO_PI
-            d = min(d, _TWO_PI - d)
+            d -= _TWO_PI * math.floor(d * (1.0 / _TWO_PI) + 0.5)
         s += d * d
     return math.sqrt(s)
 
