@@ -56,6 +56,9 @@ _STALL_DROP = 0.8
 # targets within ~1e-5 of converging, or that needed over 100 restarts (1 Stanford, 3 Panda of 10,000).
 _STALL_SHORT = 3
 _STALL_FAR = 1e-8
+# A solve whose best attempt failed with a cost below _NEAR (errors below ~1e-5 m | rad) continues from that point
+# without the stall rule once more (_solve_core).
+_NEAR = 1e-10
 _TABLE_FIRST = 8  # restarts that take the start table's entries; later ones are uniform random starts
 _STEP_MAX = 1.0  # largest joint step of an iteration [rad | m]: a longer one is scaled down (the same direction)
 _TWO_PI = 2.0 * math.pi
@@ -316,9 +319,9 @@ def _pose(C, P, path, q, T, axes, orig):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far):  # pragma: no cover - compiled
+def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, stall):  # pragma: no cover
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping,
-    far the cost above which the short stall window applies (np.inf: never).
+    far the cost above which the short stall window applies (np.inf: never), stall False: no stall rule at all.
 
     Scratch, allocated once per target: Wv (7, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
     _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
@@ -388,7 +391,7 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far):
             if mu > _MU_MAX:
                 return it, False  # a local minimum (or a tol below what float64 can reach)
         slot = it % _STALL_WINDOW
-        if it >= _STALL_WINDOW and cost > _STALL_DROP * ring[slot]:
+        if stall and it >= _STALL_WINDOW and cost > _STALL_DROP * ring[slot]:
             return it, False  # crawling over the last window: a restart is cheaper
         if cost > far and it >= _STALL_SHORT and cost > _STALL_DROP * ring[(it - _STALL_SHORT) % _STALL_WINDOW]:
             return it, False
@@ -568,7 +571,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                     q[j] = lo + (hi - lo) * _rand(state)
         mu0 = _MU0_WARM if attempt == 0 and first < 0 else _MU0
         far = _STALL_FAR if first >= 0 and 1 <= attempt <= _TABLE_FIRST else np.inf  # a cold solve's table restarts
-        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far)
+        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, True)
         total += iters
         if ok or res[2] < best_cost:
             best_cost = res[2]
@@ -576,6 +579,18 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                 best[j] = q[j]
         if ok:
             break
+    if not ok and best_cost < _NEAR:
+        # The best attempt ended within ~1e-5 of the target, crawling: the stall rule gave it up, restarts did no
+        # better. Its point is continued without the stall rule (2026-12-18, method='numerical', 10,000 targets,
+        # seed 1: the FANUC's two failures had ended 6e-8 and 1e-6 m away).
+        for j in range(n):
+            q[j] = best[j]
+        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, _MU0_WARM, np.inf, False)
+        total += iters
+        if ok or res[2] < best_cost:
+            best_cost = res[2]
+            for j in range(n):
+                best[j] = q[j]
     _nearest_turn(best, q_ref, L)
     # Verify at the returned q: the residual recomputed from scratch and the limits checked inclusively.
     T = Wm[0]

@@ -163,3 +163,19 @@ def test_failure_still_counts_every_restart() -> None:
     assert isinstance(res, IKResult)
     assert not res.success and res.restarts_used == 40
     assert "beyond reach" in res.reason or "not found after 40 restarts" in res.reason
+
+
+def test_a_crawling_near_miss_is_continued_without_the_stall_rule() -> None:
+    # Two of 10,000 random FANUC targets (seed 1) on which every attempt of the numerical solver was given up by the
+    # stall rule, the best 6e-8 m and 1e-6 m away (2026-12-18): the best point is continued without the rule once
+    # more, and both are solved; the answers verified here with fk.
+    r = robot("fanuc.yaml")
+    T = random_targets(r, 1, 10000)[[8252, 9668]]
+    for t in T:
+        res = ik(r, t, method="numerical")
+        assert isinstance(res, IKResult)
+        assert res.success and res.restarts_used == 100
+        err = fk(r, res.q) - t
+        assert np.abs(err[:3, 3]).max() <= 1e-9
+        assert np.abs(rotation_log(fk(r, res.q)[:3, :3] @ t[:3, :3].T)).max() <= 1e-9
+        assert r.within_limits(res.q)
