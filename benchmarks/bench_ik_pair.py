@@ -4,12 +4,14 @@ bench_ik.py run alternately in two trees compares runs seconds apart, and a load
 cent between them (the same tree's median moved 0.035 -> 0.055 ms within a minute, 2026-12-17). Here one worker
 process per tree loads the same robot and the same N random reachable targets (T = fk(q), q uniform inside the
 limits, seeded); the driver hands target i to both workers in turn (the order alternating with i), each solves it
-cold (`ik(robot, T)`, q0 None) `--best-of` times in a row and reports its fastest wall time, success and LM
-iterations. Both trees then see the machine in the same state for each target. Printed per tree: median, mean, p95,
-p99, max [ms], the share of targets each tree claims solved (bench_ik.py re-verifies answers independently), the
-LM-iteration p99, and the median of the per-target time ratio new / base.
+cold (`ik(robot, T, method=...)`, q0 None; --method numerical skips a closed form) `--best-of` times in a row and
+reports its fastest wall time, success and LM iterations. Both trees then see the machine in the same state for each
+target. Printed per tree: median, mean, p95, p99, max [ms], the share of targets each tree claims solved
+(bench_ik.py re-verifies answers independently), the LM-iteration p99, and the median of the per-target time ratio
+new / base.
 
     python benchmarks/bench_ik_pair.py --base /path/to/old/tree [--new .] [-n 2000] [--best-of 3] [--robots ...]
+        [--method numerical]
 
 Both trees need their kernels compiled (`python -m app warm-up` in each), or the first solves run as Python.
 """
@@ -28,7 +30,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def worker(tree: str, name: str, N: int, best_of: int, seed: int) -> None:
+def worker(tree: str, name: str, N: int, best_of: int, seed: int, method: str) -> None:
     """Serve target indices from stdin (one a line, -1 ends): 'fastest_seconds success iterations' for each."""
     sys.path.insert(0, tree)
     sys.path.insert(0, str(Path(tree) / "benchmarks"))
@@ -48,7 +50,7 @@ def worker(tree: str, name: str, N: int, best_of: int, seed: int) -> None:
         fastest = np.inf
         for _ in range(best_of):
             t0 = time.perf_counter()
-            res = ik(robot, T[i])
+            res = ik(robot, T[i], method=method)
             fastest = min(fastest, time.perf_counter() - t0)
         assert isinstance(res, IKResult)
         print(f"{fastest!r} {int(res.success)} {res.iterations}", flush=True)
@@ -68,14 +70,20 @@ def main() -> None:
     ap.add_argument("--best-of", type=int, default=3, help="solves per target and tree, the fastest kept")
     ap.add_argument("--robots", nargs="*", default=["stanford", "ur5", "panda"])
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument(
+        "--method", default="auto", help="ik's method: auto, or numerical (the Puma, FANUC without the closed form)"
+    )
     ap.add_argument("--worker", nargs=2, metavar=("TREE", "ROBOT"), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker:
-        worker(args.worker[0], args.worker[1], args.n, args.best_of, args.seed)
+        worker(args.worker[0], args.worker[1], args.n, args.best_of, args.seed, args.method)
         return
     N = args.n
     trees = (str(Path(args.base).resolve()), str(Path(args.new).resolve()))
-    print(f"cold ik, {N} targets per robot, fastest of {args.best_of} per target, trees alternating per target")
+    print(
+        f"cold ik (method={args.method}), {N} targets per robot, fastest of {args.best_of} per target, "
+        "trees alternating per target"
+    )
     print(f"base {trees[0]}\nnew  {trees[1]}")
     print(f"{time.strftime('%Y-%m-%dT%H:%M:%S')}  load {os.getloadavg()[0]:.2f} (at start)")
     print(f"{'robot':<10}{'tree':<6}{'med':>8}{'mean':>8}{'p95':>8}{'p99':>8}{'max':>8}{'ok':>9}{'it p99':>8}")
@@ -83,7 +91,7 @@ def main() -> None:
         procs = []
         for tree in trees:
             cmd = [sys.executable, __file__, "--worker", tree, name, "-n", str(N), "--best-of", str(args.best_of)]
-            cmd += ["--seed", str(args.seed), "--base", trees[0]]
+            cmd += ["--seed", str(args.seed), "--method", args.method, "--base", trees[0]]
             p = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
             procs.append(p)
         for p in procs:
