@@ -90,7 +90,10 @@ def _roots(A, B, C, r):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _wrap(v):  # pragma: no cover - compiled
-    """v [rad] moved into (-π, π]."""
+    """v [rad] moved into (-π, π]. A |v| <= 3 is returned as it is, without the division: there floor(v/2π + 0.5) is
+    0 (its argument lies in [0.02, 0.98]), so the formula gives v − 0.0 = v, bit for bit (−0.0 included)."""
+    if -3.0 <= v <= 3.0:
+        return v
     w = v - 2.0 * math.pi * math.floor(v / (2.0 * math.pi) + 0.5)
     if w > math.pi:
         w -= 2.0 * math.pi

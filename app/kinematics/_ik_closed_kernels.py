@@ -41,6 +41,7 @@ NEAREST = 1  # the solution nearest q (_nearest), cold: q is only the reference
 NEAREST_WARM = 2  # the same, but a q that already meets the target is the answer
 SAME = 1e-7  # [rad | m] solutions closer than this on every coordinate are one (a double root found twice)
 MAX_EXPANDED = 256  # cap on the 2π representatives of one root
+NARROW = 6.0  # [rad] a revolute range at most this wide (2π − 0.28) holds one value modulo 2π of a q inside it
 _TWO_PI = 2.0 * math.pi
 
 
@@ -65,9 +66,7 @@ def _unpack(F, Ix):  # pragma: no cover - compiled
     o += 28 * j
     BT = F[o : o + 32].reshape((2, 4, 4))
     idx = Ix[5:NH]
-    rev = np.empty(n, dtype=np.bool_)
-    for a in range(n):
-        rev[a] = Ix[NH + a] == 1
+    rev = Ix[NH : NH + n]  # 1 where revolute (a view: an array of bools was an allocation a call)
     path = Ix[NH + n : NH + n + k]
     return S, Sp, vec, add, L, G, P, BT, idx, rev, path
 
@@ -88,7 +87,10 @@ def _turns(buf, i, L, base, cnt):  # pragma: no cover - compiled
     """base (n,), cnt (n,) <- per coordinate of x = buf[i, :n] (n = L's rows) the lowest value ≡ x modulo 2π inside
     its limits and how many such values there are (a revolute joint with finite limits; others: x itself, 1 inside
     the limits, 0 outside); returns the number of combinations, at most MAX_EXPANDED. (The row by its index: a view
-    of it costs numba a reference count, an atomic increment and decrement, more than this loop's arithmetic.)"""
+    of it costs numba a reference count, an atomic increment and decrement, more than this loop's arithmetic.)
+    An x inside a range at most NARROW wide is its only value there, and the division (this loop's cost) is skipped:
+    ceil((lo − x)/2π − 1e-12) is 0 (an int, in numba as in Python: the quotient lies in [−0.96, 0]), so the formula
+    gives x + 0.0 (x itself, but +0.0 for −0.0), and x + 2π > hi."""
     total = 1
     for j in range(L.shape[0]):
         lo = L[j, 0]
@@ -97,9 +99,13 @@ def _turns(buf, i, L, base, cnt):  # pragma: no cover - compiled
         x = buf[i, j]
         first = x
         if L[j, 3] == 1.0 and L[j, 2] != 2.0:
-            first = x + _TWO_PI * math.ceil((lo - x) / _TWO_PI - 1e-12)
-            while first + _TWO_PI * c <= hi + 1e-12:
-                c += 1
+            if lo <= x <= hi and hi - lo <= NARROW:
+                first = x + 0.0
+                c = 1
+            else:
+                first = x + _TWO_PI * math.ceil((lo - x) / _TWO_PI - 1e-12)
+                while first + _TWO_PI * c <= hi + 1e-12:
+                    c += 1
         elif L[j, 2] == 2.0 or lo <= x <= hi:
             c = 1
         base[j] = first
@@ -144,14 +150,16 @@ def _order(d, k, order):  # pragma: no cover - compiled
 @njit(cache=True)
 def _limit_break(q, L, out):  # pragma: no cover - compiled
     """out (3,) <- (j, value, limit) [rad | m] for the first joint j of q (n,) no 2π representative of which is
-    inside its limits (value: the representative nearest the middle of the range; limit: the bound it passes)."""
+    inside its limits (value: the representative nearest the middle of the range; limit: the bound it passes). An x
+    inside a range at most NARROW wide is inside, and the division is skipped (there round(((lo + hi)/2 − x)/2π) is
+    0, which leaves x inside)."""
     for j in range(L.shape[0]):
         lo = L[j, 0]
         hi = L[j, 1]
         if L[j, 2] == 2.0:
             continue
         x = q[j]
-        if L[j, 3] == 1.0:
+        if L[j, 3] == 1.0 and not (lo <= x <= hi and hi - lo <= NARROW):
             x += _TWO_PI * round(((lo + hi) / 2 - x) / _TWO_PI)
         if not lo <= x <= hi:
             out[0] = j
@@ -183,7 +191,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     verified at tol that no representative brings inside the limits, each once (modulo 2π); flags: the roots'
     K.FLAG_* bits. k_in is -1 / -2 when Tt / ref has a non-finite entry (nothing solved). out must hold
     K.MAX_ROOTS · (the most representatives a root can have) + K.MAX_ROOTS rows (ik_analytic.kernel_pack's rows).
-    Six allocations a call (rev in _unpack, buf, the workspace ws and vs, iv, d): the root finders and fk write into
+    Five allocations a call (buf, the workspace ws and vs, iv, d): the root finders and fk write into
     the workspace (_ik_analytic_kernels' module docstring), where they used to allocate ~40 arrays of their own. The
     loops make no views (rows by index, q copied): each view costs numba a reference count (an atomic increment and
     decrement); numba's were ~21% of this kernel's time (docs/benchmarks.md).

@@ -619,26 +619,26 @@ def _all_closed_form(robot: Robot, T: Array, ref: Array, p: _Plan, cap: int) -> 
     inside = SolutionRows(out, 0, min(k_in, cap), n, p.labels)
     outside = SolutionRows(out, k_in, k_in + k_out, n, p.labels, robot) if k_out else p.no_rows
     if not flags:  # the usual target: nothing met, no warnings to look up
-        return _closed_solutions(inside, outside, (), False, ())
+        return _closed_solutions(inside, outside, _USUAL)
     beyond = not k_in and not k_out and bool(flags & ik_analytic.K.FLAG_BEYOND)
     kinds, warnings = ik_analytic.flag_warnings(flags)
-    return _closed_solutions(inside, outside, warnings, beyond, kinds)
+    rest = {"warnings": warnings, "method": "closed form", "beyond_reach": beyond, "singular": kinds}
+    return _closed_solutions(inside, outside, rest)
 
 
-def _closed_solutions(
-    inside: SolutionRows, outside: SolutionRows, warnings: tuple[str, ...], beyond: bool, kinds: tuple[str, ...]
-) -> IKSolutions:
+_USUAL: dict[str, object] = {"warnings": (), "method": "closed form", "beyond_reach": False, "singular": ()}
+
+
+def _closed_solutions(inside: SolutionRows, outside: SolutionRows, rest: dict[str, object]) -> IKSolutions:
     """A closed-form IKSolutions without the dataclass __init__ (as _solved does for IKResult): its six frozen-field
-    sets cost ~1.2 µs more a call (measured 2026-12-17), a tenth of the Python around the kernel; the fields are
-    IKSolutions', the same values."""
+    sets cost ~1.2 µs more a call (measured 2026-12-17), a tenth of the Python around the kernel. rest: the fields
+    other than the two sequences (warnings, method, beyond_reach, singular), set by one dict update (~0.15 µs less
+    than four item sets, 2026-12-18)."""
     r = _new(IKSolutions)
     d = r.__dict__
+    d.update(rest)
     d["solutions"] = inside
     d["outside_limits"] = outside
-    d["warnings"] = warnings
-    d["method"] = "closed form"
-    d["beyond_reach"] = beyond
-    d["singular"] = kinds
     return r
 
 
