@@ -241,8 +241,9 @@ def _normal_eq(J, e, w, A, g, WJ, n):  # pragma: no cover - compiled
 
 @njit(cache=True, inline="always")
 def _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, n):  # pragma: no cover - compiled
-    """dq (n,) <- the damped step (JᵀWJ + λI) dq = JᵀWe, λ = mu · mean(diag JᵀWJ), under the active set of limits;
-    A, g (and the returned mean diagonal) formed again only when the point moved since (else `scale` is theirs).
+    """dq (n,) <- the damped step (JᵀWJ + λI) dq = JᵀWe, λ = mu · scale, under the active set of limits; A, g and
+    scale = mean(diag JᵀWJ) (returned) formed again only when the point moved since, else the given scale is used
+    (after a rejected step _attempt passes that step's length-cap ratio: see there).
 
     Active set: a coordinate at a limit whose step points outwards is held, and the step solved again, so limits act
     during the iteration instead of truncating a step computed without them. n as in _factor."""
@@ -368,9 +369,13 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
         big = 0.0
         for j in range(n):
             big = max(big, abs(dq[j]))
-        scale = _STEP_MAX / big if big > _STEP_MAX else 1.0
+        cap = _STEP_MAX / big if big > _STEP_MAX else 1.0
         for j in range(n):
-            qn[j] = q[j] + scale * dq[j]
+            qn[j] = q[j] + cap * dq[j]
+        # If this step is rejected, the next λ is mu · cap, not mu · mean(diag JᵀWJ): the schedule was tuned with it,
+        # and the mean diagonal there lost a Panda target of 10,000 and moved the iteration p99 both ways
+        # (2026-12-18: Stanford 53 / 54 -> 53 / 53, Panda 110 / 114 -> 105 / 113, Puma 110 / 116 -> 113 / 118).
+        scale = cap
         _project(qn, L)
         _pose(C, P, path, qn, T, axes, orig)
         _log_err(Tt, T, en)
