@@ -15,7 +15,7 @@ import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import NamedTuple, overload
+from typing import NamedTuple, cast, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -79,14 +79,54 @@ class SolutionRows(Sequence[Solution]):
         built = self._built
         if built is None:
             built = self._built = [None] * (self._hi - self._lo)
-        s = built[i]  # raises the IndexError that ends iteration
+        s = built[i]  # raises the IndexError a bad index must raise
         if s is None:
             n = self._n
             r = self._lo + (i if i >= 0 else i + len(built))
             pe, re, code, _, j, x, bound = self._rows[r, n:].tolist()
             why = "" if self._robot is None else limit_text(self._robot, int(j), x, bound)
-            s = built[i] = Solution(self._rows[r, :n], self._names[int(code)], pe, re, why)
+            s = built[i] = _solution(self._rows[r, :n], self._names[int(code)], pe, re, why)
         return s
+
+    def __iter__(self) -> Iterator[Solution]:
+        """Every Solution, built in one pass (reading them all is what most callers do). Reading every Solution of a
+        Puma target, call aside: 36 -> 27 µs against one [i] each with the dataclass __init__ (2026-12-18, one
+        process, alternating, best of 60 rounds × 200 targets)."""
+        built = self._built
+        if built is not None and None not in built:
+            return iter(cast("list[Solution]", built))
+        every = self._build_all(built)
+        self._built = cast("list[Solution | None]", every)
+        return iter(every)
+
+    def _build_all(self, built: list[Solution | None] | None) -> list[Solution]:
+        n, names, robot = self._n, self._names, self._robot
+        rows = self._rows[self._lo : self._hi]
+        out: list[Solution] = []
+        for k, (q, (pe, re, code, _, j, x, bound)) in enumerate(zip(rows[:, :n], rows[:, n:].tolist())):
+            done = None if built is None else built[k]
+            if done is None:
+                why = "" if robot is None else limit_text(robot, int(j), x, bound)
+                done = _solution(q, names[int(code)], pe, re, why)
+            out.append(done)
+        return out
+
+
+_SET = tuple(Solution.__dict__[f].__set__ for f in ("q", "config", "position_error", "rotation_error", "limit"))
+
+
+def _solution(q: Array, config: str, position_error: float, rotation_error: float, limit: str) -> Solution:
+    """A Solution without the frozen dataclass __init__ (its object.__setattr__ per field), through the slots'
+    own descriptors: the same fields, the same frozen object, two thirds of its cost (2026-12-18: 9 built in 17.8
+    against 27.6 µs)."""
+    s: Solution = object.__new__(Solution)
+    sq, sc, sp, sr, sl = _SET
+    sq(s, q)
+    sc(s, config)
+    sp(s, position_error)
+    sr(s, rotation_error)
+    sl(s, limit)
+    return s
 
 
 @dataclass(frozen=True, eq=False)  # no slots: ik._closed_solutions fills the __dict__ (cheaper than __init__)

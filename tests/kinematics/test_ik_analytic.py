@@ -13,7 +13,7 @@ import pytest
 
 from app.kinematics import Robot, configuration, fk, fk_frames, ik, ik_solutions, to_modified, to_standard
 from app.kinematics.dh import dh_rows, robot_from_dh
-from app.kinematics.ik_analytic import IKSolutions, SolutionRows, limit_reason
+from app.kinematics.ik_analytic import IKSolutions, Solution, SolutionRows, limit_reason
 from app.kinematics.ik_geometry import detect, reach_bound
 from app.kinematics.transforms import rotation_log, transl, trotx
 from app.robotfile import load_robot
@@ -364,6 +364,33 @@ def test_closed_form_result_is_the_frozen_public_type() -> None:
     for a, b in ((general.solutions, sols.solutions), (general.outside_limits, sols.outside_limits)):
         assert isinstance(a, SolutionRows) and isinstance(b, SolutionRows) and len(b) > 0
         assert np.array_equal(a.q, b.q) and [s.config for s in a] == [s.config for s in b]
+
+
+def test_iterating_builds_the_same_frozen_solutions_as_indexing() -> None:
+    # SolutionRows.__iter__ builds every Solution in one pass without the dataclass __init__; [i] builds one: the same
+    # public frozen Solution, equal fields, each object built once (iteration after [i] keeps the one [i] made)
+    r = robot("puma560.yaml")
+    T = fk(r, np.radians([20.0, -30.0, 40.0, 25.0, 35.0, -50.0]))
+    first, second = ik_solutions(r, T), ik_solutions(r, T)
+    one = second.solutions[3]
+    listed = list(first)
+    assert len(listed) == len(first) > 3 and list(second)[3] is one
+    for k, a in enumerate(listed):
+        b = second.solutions[k]
+        assert type(a) is Solution and a is first.solutions[k]
+        assert np.array_equal(a.q, b.q) and (a.config, a.position_error, a.rotation_error, a.limit) == (
+            b.config,
+            b.position_error,
+            b.rotation_error,
+            b.limit,
+        )
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            a.config = "x"  # type: ignore[misc]
+    assert dataclasses.replace(listed[0], limit="J1").limit == "J1"
+    narrow = tuple(dataclasses.replace(j, qlim=np.array([-0.1, 0.1])) if i == 4 else j for i, j in enumerate(r.joints))
+    wide = r.replace(joints=narrow)
+    out = ik_solutions(wide, T).outside_limits  # the rows that break a limit name it, both ways of reading
+    assert len(out) > 0 and [s.limit for s in out] == [out[k].limit for k in range(len(out))] and "q5" in out[0].limit
 
 
 def test_read_only_and_non_finite_inputs() -> None:
