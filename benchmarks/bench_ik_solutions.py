@@ -57,7 +57,8 @@ def bench(name: str, N: int, rng: np.random.Generator) -> None:
     q_true = sample_q(robot, N, rng)
     T = fk(robot, q_true)
     print(f"{robot.name} ({name}), {N} targets; columns: verified success, failures, ms median / mean / p99 / max")
-    ik(robot, T[0])  # compiled kernels loaded
+    ik(robot, T[0])  # compiled kernels loaded (the numerical solver's too, or its first call would count the load)
+    ik(robot, T[0], q0=robot.home, method="numerical")
     out = np.empty((N, robot.n))
     t = np.empty(N)
     for k in range(N):
