@@ -170,6 +170,11 @@ def test_a_macro_file_is_not_a_robot(tmp_path: Path) -> None:
     assert defines_a_robot(XACRO) and not defines_a_robot(MACROS)
     assert defines_a_robot(_xacro(tmp_path / "plain.xacro", ONE_JOINT.replace("${z}", "0")))
     assert defines_a_robot(tmp_path / "missing.xacro")  # listed, so that its error is shown
+    # the answer is kept per file state (the watcher lists folders four times a second) and follows an edit
+    edited = _xacro(tmp_path / "edited.xacro", ONE_JOINT.replace("${z}", "0"))
+    assert defines_a_robot(edited)
+    edited.write_text(HEAD + '<xacro:macro name="m"><link name="a"/></xacro:macro>\n</robot>\n', encoding="utf-8")
+    assert not defines_a_robot(edited)
 
 
 def test_without_the_xacro_package_the_error_says_how_to_get_it(tmp_path: Path) -> None:
