@@ -140,8 +140,9 @@ class _UModel:
 class _Parser:
     """Reads the subset of URDF Pendant uses, naming element and line in every complaint."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, path: Path, xacro_args: dict[str, str]) -> None:
         self.path = path
+        self.xacro_args = xacro_args  # the sidecar's, for a .xacro
         # a .xacro is read as the URDF it expands to; its elements' lines are the expansion's, so none is named
         self.expanded = path.suffix.lower() == XACRO_SUFFIX
         self.materials: dict[str, tuple[float, float, float, float]] = {}
@@ -269,7 +270,7 @@ class _Parser:
 
         try:
             if self.expanded:
-                xml = expand(self.path, _sidecar(self.path).get("xacro_args", {}))
+                xml = expand(self.path, self.xacro_args)
                 root = etree.fromstring(xml, etree.XMLParser(remove_comments=True))
             else:
                 root = etree.parse(str(self.path), etree.XMLParser(remove_comments=True)).getroot()
@@ -415,11 +416,6 @@ def _sidecar(path: Path) -> dict[str, Any]:
     return {"tip": tip, "xacro_args": {k: str(v).lower() if isinstance(v, bool) else str(v) for k, v in args.items()}}
 
 
-def _sidecar_tip(path: Path) -> str | None:
-    tip: str | None = _sidecar(path).get("tip")
-    return tip
-
-
 def _candidates(tree: _Tree) -> list[str]:
     parents = {j.parent for j in tree.model.joints}
     file_order = {lk.name: i for i, lk in enumerate(tree.model.links)}
@@ -427,9 +423,11 @@ def _candidates(tree: _Tree) -> list[str]:
     return sorted(leaves, key=lambda n: (-tree.depth[n], file_order[n]))
 
 
-def _read(path: str | Path) -> tuple[Path, _Tree]:
+def _read(path: str | Path) -> tuple[Path, _Tree, str | None]:
+    """(path, its tree, the sidecar's tip or None): the sidecar read once, before the file (its xacro_args)."""
     p = Path(path)
-    return p, _build_tree(_Parser(p).parse())
+    side = _sidecar(p)
+    return p, _build_tree(_Parser(p, side.get("xacro_args", {})).parse()), side.get("tip")
 
 
 def _default_tip(tree: _Tree) -> str:
@@ -447,8 +445,8 @@ def tip_candidates(path: str | Path) -> list[str]:
 def default_tip(path: str | Path) -> str:
     """The tip link load_urdf uses without a `tip` argument: the sidecar's `tip`, else tip_candidates(path)[0] (the
     root link of a URDF without movable joints)."""
-    p, tree = _read(path)
-    return _sidecar_tip(p) or _default_tip(tree)
+    _, tree, side_tip = _read(path)
+    return side_tip or _default_tip(tree)
 
 
 class UrdfRobot(NamedTuple):
@@ -472,10 +470,10 @@ def read_urdf(path: str | Path, tip: str | None = None) -> UrdfRobot:
     link. Joints keep their URDF names; q order is the file order of the non-mimic movable joints (root first). A URDF
     without movable joints gives a robot with no joints (its tool is the tip link's pose in the root frame).
     """
-    p, tree = _read(path)
+    p, tree, side_tip = _read(path)
     model = tree.model
     warnings = list(model.warnings)
-    tip_name = tip or _sidecar_tip(p) or _default_tip(tree)
+    tip_name = tip or side_tip or _default_tip(tree)
     if tip_name not in tree.link_frame:
         raise _error("urdf_unknown_tip", p, element="tip", tip=tip_name, allowed=_candidates(tree))
     tip_frame, tool = tree.link_frame[tip_name]
@@ -574,7 +572,7 @@ class LinkElements(NamedTuple):
 def link_elements(path: str | Path) -> list[LinkElements]:
     """Every link of the URDF at path, in file order, with the frame that carries it and its visual and collision
     elements (meshes are named, not read: see app.robotfile.urdf_visuals)."""
-    _, tree = _read(path)
+    _, tree, _ = _read(path)
     out = []
     for lk in tree.model.links:
         frame, T = tree.link_frame[lk.name]

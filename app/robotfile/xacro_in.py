@@ -13,7 +13,6 @@ one at a time; each is cached by the modification times of every file it read (~
 
 from __future__ import annotations
 
-import contextvars
 import functools
 import os
 import threading
@@ -38,7 +37,7 @@ XACRO_TEMPLATES: dict[str, str] = {
 register(XACRO_TEMPLATES)
 
 _lock = threading.Lock()  # xacro's module state (file and macro stacks, the include list) is global
-_finder: contextvars.ContextVar[PackageFinder] = contextvars.ContextVar("xacro_finder")
+_finder: list[PackageFinder] = []  # the running expansion's package finder (set and read under _lock)
 # (path, args, ROS_PACKAGE_PATH) -> (the files read and their stamps, the URDF)
 _cache: dict[tuple[Path, tuple[tuple[str, str], ...], str], tuple[tuple[tuple[str, int, int], ...], bytes]] = {}
 
@@ -88,13 +87,13 @@ def _run_xacro(p: Path, given: Path, mappings: dict[str, str]) -> tuple[bytes, l
     if substitution._eval_find is not _find_package:  # xacro's one ROS lookup, answered by our finder
         substitution._eval_find = _find_package
     finder = PackageFinder(p)
-    token = _finder.set(finder)
+    _finder.append(finder)
     try:
         doc: xml.dom.minidom.Document = xacro.process_file(str(p), mappings=mappings, verbosity=0)
     except Exception as e:  # xacro raises its XacroException (wrapping the cause) and plain ones (expat, OSError)
         raise _error(e, given, finder, substitution.ArgException) from None
     finally:
-        _finder.reset(token)
+        _finder.pop()
     read = [str(p), *dict.fromkeys(os.path.abspath(f) for f in xacro.all_includes)]
     return doc.toxml(encoding="utf-8"), read
 
@@ -113,7 +112,7 @@ def _error(e: Exception, given: Path, finder: PackageFinder, arg_error: type[Exc
 
 def _find_package(name: str) -> str:
     """$(find name): the package's folder, by the expansion's PackageFinder."""
-    found = _finder.get().package(name)
+    found = _finder[-1].package(name)
     if found is None:
         raise _PackageMissing(name)
     return str(found)
