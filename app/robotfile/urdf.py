@@ -52,6 +52,9 @@ URDF_TEMPLATES: dict[str, str] = {
     "urdf_unknown_link": "{role} link '{link}' is not defined by any <link>",
     "urdf_two_parents": "link '{link}' already has parent joint '{other}'; a URDF is a tree",
     "urdf_no_root": "no root link: the joints form a cycle",
+    "urdf_no_links": "<robot> has no <link>: nothing to load",
+    "urdf_xacro_macros": "this xacro file defines no link at its top level (a file of macros or properties, which "
+    "a robot's xacro includes); open the robot's own .xacro, the one that calls its macros",
     "urdf_many_roots": "several root links {roots}; connect them with joints",
     "urdf_disconnected": "the joint is not connected to the root link",
     "urdf_unknown_tip": "tip link '{tip}' is not a link of this URDF; candidates: {allowed}",
@@ -61,6 +64,8 @@ URDF_TEMPLATES: dict[str, str] = {
     "meshes must live inside it",
     "urdf_mesh_missing": "mesh '{filename}' not found (looked at {resolved}); the link is drawn without it",
     "urdf_mesh_bad": "cannot read mesh '{filename}': {reason}; the link is drawn without it",
+    "urdf_mesh_repaired": "mesh '{filename}': {extra} bytes after its closing </COLLADA> were not read (drawn from "
+    "the file up to that tag)",
     "urdf_package_missing": "mesh '{filename}': package '{package}' not found (searched {searched}); "
     "the link is drawn without it",
     "urdf_no_name": "<robot> has no name; using the file name '{name}'",
@@ -352,6 +357,9 @@ def _build_tree(model: _UModel) -> _Tree:
             other = model.joints[child_of[j.child]].name
             raise _error("urdf_two_parents", where, j.line, key, link=j.child, other=other)
         child_of[j.child] = k
+    if not model.links:
+        macros = where.suffix.lower() == XACRO_SUFFIX
+        raise _error("urdf_xacro_macros" if macros else "urdf_no_links", where, None, "<robot>")
     roots = [lk.name for lk in model.links if lk.name not in child_of]
     if len(roots) != 1:
         raise _error("urdf_many_roots" if roots else "urdf_no_root", where, None, "<robot>", roots=roots)
@@ -420,7 +428,10 @@ def _candidates(tree: _Tree) -> list[str]:
     parents = {j.parent for j in tree.model.joints}
     file_order = {lk.name: i for i, lk in enumerate(tree.model.links)}
     leaves = [lk.name for lk in tree.model.links if lk.name not in parents and tree.depth.get(lk.name, 0) > 0]
-    return sorted(leaves, key=lambda n: (-tree.depth[n], file_order[n]))
+    # ties: the link farthest from its joint's frame first (Franka's panda_link8, 0.107 m out, before the
+    # panda_link7_sc that only turns link 7's frame for self-collision), then file order
+    reach = {n: round(float(np.linalg.norm(tree.link_frame[n][1][:3, 3])), 9) for n in leaves}
+    return sorted(leaves, key=lambda n: (-tree.depth[n], -reach[n], file_order[n]))
 
 
 def _read(path: str | Path) -> tuple[Path, _Tree, str | None]:
@@ -437,8 +448,9 @@ def _default_tip(tree: _Tree) -> str:
 
 
 def tip_candidates(path: str | Path) -> list[str]:
-    """Links that end a chain of movable joints, longest chain first, ties in file order: the default tip first,
-    then the alternatives (any link name is accepted as a tip); empty when no joint moves."""
+    """Links that end a chain of movable joints, longest chain first, ties farthest from their joint's frame first,
+    then in file order: the default tip first, then the alternatives (any link name is accepted as a tip); empty
+    when no joint moves."""
     return _candidates(_read(path)[1])
 
 

@@ -73,7 +73,8 @@ def urdf_visuals(path: str | Path, root: str | Path | None = None, collision: bo
     finder = PackageFinder(p, root=None if root is None else Path(root))
     items: list[UrdfVisual] = []
     warnings: list[RobotFileError] = []
-    read: dict[tuple[Path, tuple[float, float, float]], tuple[MeshPart, ...] | trimesh.Trimesh | str] = {}
+    # (file, scale) -> (geometry, bytes left unread) or why it could not be read
+    read: dict[tuple[Path, tuple[float, float, float]], tuple[tuple[MeshPart, ...] | trimesh.Trimesh, int] | str] = {}
     for lk in link_elements(p):
         for el in lk.collisions if collision else lk.visuals:
             g = el.geom
@@ -107,14 +108,19 @@ def urdf_visuals(path: str | Path, root: str | Path | None = None, collision: bo
             key = (mesh, g.scale)
             if key not in read:  # a mesh named by several links (left and right limbs) is read once
                 try:
-                    read[key] = (
-                        read_collision_mesh(mesh, g.scale) if collision else tuple(read_visual_mesh(mesh, g.scale))
-                    )
+                    if collision:
+                        read[key] = read_collision_mesh(mesh, g.scale)
+                    else:
+                        parts, ignored = read_visual_mesh(mesh, g.scale)
+                        read[key] = (tuple(parts), ignored)
                 except (MeshReadError, OSError) as e:
                     read[key] = str(e)
-            geometry = read[key]
-            if isinstance(geometry, str):
-                warnings.append(_warning("urdf_mesh_bad", p, el.line, lk.name, filename=g.filename, reason=geometry))
+            got = read[key]
+            if isinstance(got, str):
+                warnings.append(_warning("urdf_mesh_bad", p, el.line, lk.name, filename=g.filename, reason=got))
                 continue
+            geometry, ignored = got
+            if ignored:
+                warnings.append(_warning("urdf_mesh_repaired", p, el.line, lk.name, filename=g.filename, extra=ignored))
             items.append(UrdfVisual(lk.frame, T, geometry, el.rgba, lk.name, mesh, el.line))
     return UrdfVisuals(items, warnings)

@@ -335,6 +335,25 @@ def test_import_tree_frames_and_tie_broken_by_file_order(tmp_path: Path) -> None
     assert robot.joints[robot.tip].name == "jx"
 
 
+def test_import_tie_broken_by_the_link_farthest_from_its_joint(tmp_path: Path) -> None:
+    # Franka's descriptions (franka_ros panda.urdf.xacro, fr3) give link 7 two fixed children: panda_link7_sc, which
+    # only turns its frame (rpy 0 0 pi/4: a self-collision capsule), written first, and the flange panda_link8,
+    # 0.107 m out along z. The flange is the tool a user means.
+    body = "\n".join(
+        [
+            _links("b", "l7", "l7_sc", "l8"),
+            _joint("j7", "revolute", "b", "l7", "0 0 0.3"),
+            _joint("j7_sc", "fixed", "l7", "l7_sc", rpy="0 0 0.7853981633974483"),
+            _joint("j8", "fixed", "l7", "l8", "0 0 0.107"),
+        ]
+    )
+    path = _write(tmp_path, body)
+    assert tip_candidates(path) == ["l8", "l7_sc"]
+    robot = load_urdf(path)
+    np.testing.assert_allclose(robot.tool[:3, 3], [0, 0, 0.107], atol=1e-15)
+    _assert_import_matches(path, robot, "l8")
+
+
 def test_import_sidecar_chooses_tip(tmp_path: Path) -> None:
     path = _write(tmp_path, TREE)
     (tmp_path / "arm.pendant.yaml").write_text("tip: la2\n")

@@ -120,6 +120,54 @@ def test_missing_mesh_is_a_warning_with_file_and_line(tmp_path: Path) -> None:
     assert w.code == "urdf_mesh_bad" and "drawn without it" in str(w)
 
 
+def test_collada_with_bytes_after_its_end_is_drawn_with_a_warning(tmp_path: Path) -> None:
+    # KUKA's LBR iiwa base_link.dae (ROS-Industrial kuka_experimental) ends in 998 NULs and a stray fragment of the
+    # file after </COLLADA>; RViz draws it. Here the demo package's base.dae gets the same kind of tail.
+    clean = WS / "pendant_demo_description" / "meshes" / "visual" / "base.dae"
+    tail = b"\0" * 998 + b"        </polylist>\n      </mesh>\n"
+    (tmp_path / "base.dae").write_bytes(clean.read_bytes() + tail)
+    (tmp_path / "whole.dae").write_bytes(clean.read_bytes())
+    got = urdf_visuals(_urdf(tmp_path / "a.urdf", _mesh_link("base.dae")))
+    want = urdf_visuals(_urdf(tmp_path / "b.urdf", _mesh_link("whole.dae")))
+    assert not want.warnings
+    (w,) = got.warnings
+    extra = len(tail) + 1  # the clean file's own newline after the tag, too
+    assert w.code == "urdf_mesh_repaired" and w.line == 3 and w.params["extra"] == extra
+    assert f"mesh 'base.dae': {extra} bytes after its closing </COLLADA> were not read" in str(w)
+    (item,), (ref,) = got.items, want.items
+    assert isinstance(item.geometry, tuple) and isinstance(ref.geometry, tuple)
+    for a, b in zip(item.geometry, ref.geometry, strict=True):  # the same parts, sizes and materials
+        np.testing.assert_array_equal(a.mesh.vertices, b.mesh.vertices)
+        assert a.own_look and a.mesh.visual.material.baseColorFactor.tolist() == (
+            b.mesh.visual.material.baseColorFactor.tolist()
+        )
+    (coll,) = urdf_visuals(
+        _urdf(tmp_path / "c.urdf", _mesh_link("base.dae").replace("visual", "collision")), collision=True
+    ).items
+    assert len(coll.geometry.faces) == sum(len(p.mesh.faces) for p in ref.geometry)
+    # a file broken before its end is still a file that cannot be read
+    (tmp_path / "cut.dae").write_bytes(clean.read_bytes()[:-200] + tail)
+    (w,) = urdf_visuals(_urdf(tmp_path / "d.urdf", _mesh_link("cut.dae"))).warnings
+    assert w.code == "urdf_mesh_bad"
+
+
+def test_a_robot_without_links_says_so(tmp_path: Path) -> None:
+    empty = tmp_path / "empty.urdf"
+    empty.write_text('<?xml version="1.0"?>\n<robot name="nothing"/>\n')
+    with pytest.raises(RobotFileError) as e:
+        read_urdf(empty)
+    assert e.value.code == "urdf_no_links" and e.value.file == str(empty)
+    # a xacro file of macros only (what a robot's xacro includes) expands to an empty <robot>
+    macros = tmp_path / "arm_macro.xacro"
+    macros.write_text(
+        '<?xml version="1.0"?>\n<robot xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+        '  <xacro:macro name="arm" params="prefix"><link name="${prefix}base"/></xacro:macro>\n</robot>\n'
+    )
+    with pytest.raises(RobotFileError) as e:
+        read_urdf(macros)
+    assert e.value.code == "urdf_xacro_macros" and "open the robot's own .xacro" in str(e.value)
+
+
 # --- the hand-made package ------------------------------------------------------------------------------------------
 def test_demo_package_meshes_resolve_and_keep_their_look(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("ROS_PACKAGE_PATH", str(EXTRA))
