@@ -492,6 +492,72 @@ def _next_entry(order, starts, L):  # pragma: no cover - compiled
     return pick
 
 
+@njit(cache=True, inline="always")
+def _free_limits(L, w):  # pragma: no cover - compiled
+    """The limits of a free attempt: L (n, 4) with every clamped revolute coordinate made free (mode 2), or an empty
+    (0, 4) array where there are none or the arm is redundant for the mask (more coordinates than rows w keeps).
+
+    A non-redundant arm has isolated solutions; free of its limits, an attempt converges to one of them far more
+    often than an attempt held at the limits does, and the solution, turned by 2π (_turn_inside), is often inside
+    them: the limits of the Puma 560 (270° for q2 and q3, 200° for q5) make an attempt from its start table stall at a
+    limit on most of its hardest targets (their solutions near a limit). Measured 2026-12-18 (the 100 of 10,000
+    targets, seed 1, whose solves took most iterations; every attempt from the 32 table entries): 6.9% of the
+    attempts held at the limits succeed, 21.7% of the free ones end at a solution inside them. A redundant arm's
+    solutions form a manifold the free attempt ends anywhere on, mostly outside the limits (the Panda's iteration p99
+    135 -> 243 when free), so it keeps its limits."""
+    n = L.shape[0]
+    rows = 0
+    for r in range(6):
+        if w[r] != 0.0:
+            rows += 1
+    some = False
+    for j in range(n):
+        if L[j, 2] == 0.0 and L[j, 3] == 1.0:
+            some = True
+    if n > rows or not some:
+        return np.empty((0, 4))
+    Lf = L.copy()
+    for j in range(n):
+        if L[j, 2] == 0.0 and L[j, 3] == 1.0:
+            Lf[j, 2] = 2.0
+    return Lf
+
+
+@njit(cache=True, inline="always")
+def _frees(attempt, first, restarts):  # pragma: no cover - compiled
+    """Whether an attempt runs free of the limits (where _free_limits allows): a cold solve's first attempt (when
+    restarts may follow), the table's restarts, and every second random restart after them. A warm solve's first
+    attempt (from q0: a jog, a path sample) and the other random restarts keep the limits: held at them an attempt
+    ends at the nearest pose inside them, which a solve without restarts reports. Replayed 2026-12-18 (2,000 targets,
+    seed 1, LM-iteration p99 / max, the schedule of before -> this one): Puma 560 134 / 698 -> 83 / 354, Stanford
+    55 / 325 -> 36 / 163, the toolbox's IRB140 267 / 1412 -> 179 / 2175, KR5 136 -> 117, Orion5 220 -> 124; every
+    attempt free: 81 / 204, 36 / 190, 175 / 2755."""
+    if attempt == 0:
+        return first >= 0 and restarts > 0
+    return attempt <= _TABLE_FIRST or attempt % 2 == 0
+
+
+@njit(cache=True, inline="always")
+def _turn_inside(q, L):  # pragma: no cover - compiled
+    """q (n,) <- each clamped revolute coordinate outside its limits turned by a multiple of 2π into them where one
+    lands inside (the same pose); returns whether every coordinate is then inside its limits."""
+    inside = True
+    for j in range(q.shape[0]):
+        lo = L[j, 0]
+        hi = L[j, 1]
+        if L[j, 2] == 0.0 and L[j, 3] == 1.0:
+            c = q[j]
+            if c > hi:
+                c -= _TWO_PI * math.ceil((c - hi) / _TWO_PI)
+            elif c < lo:
+                c += _TWO_PI * math.ceil((lo - c) / _TWO_PI)
+            if lo <= c <= hi:
+                q[j] = c
+        if L[j, 2] != 2.0 and not (lo <= q[j] <= hi):
+            inside = False
+    return inside
+
+
 @njit(cache=True, nogil=True)
 def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover - compiled
     """Solve one target Tt (4, 4) with the parameters S (see the module docstring) from q_start (n,), revolute results
@@ -549,6 +615,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
         for j in range(n):
             q[j] = q_start[j]
     _project(q, L)
+    Lf = _free_limits(L, w) if restarts > 0 else np.empty((0, 4))  # none for a polish (no restarts)
     best_cost = np.inf
     total = 0
     used = 0
@@ -576,7 +643,16 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                     q[j] = lo + (hi - lo) * _rand(state)
         mu0 = _MU0_WARM if attempt == 0 and first < 0 else _MU0
         far = _STALL_FAR if first >= 0 and 1 <= attempt <= _TABLE_FIRST else np.inf  # a cold solve's table restarts
-        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, True)
+        if Lf.shape[0] == 0 or not _frees(attempt, first, restarts):
+            iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, True)
+        else:
+            iters, ok = _attempt(P, path, Lf, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, True)
+            if not _turn_inside(q, L):  # a solution (or end point) outside the limits: q moved into them, its cost
+                ok = False
+                _project(q, L)
+                _pose(Wm[3], P, path, q, Wm[0], Wm[4], Wm[5])
+                _log_err(Tt, Wm[0], Wv[3, :6])
+                res[0], res[1], res[2] = _norms(Wv[3, :6], w)
         total += iters
         if ok or res[2] < best_cost:
             best_cost = res[2]

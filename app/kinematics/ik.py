@@ -7,6 +7,10 @@ cost, larger after one that did not (Levenberg 1944, Marquardt 1963; Nocedal & W
 sec. 10.3), so the finish is close to Gauss–Newton and quadratic. Joint limits act during the iteration: a coordinate
 at a limit whose step points outwards is held and the step solved again, every step is projected into the limits
 (revolute joints whose range covers a full turn wrap by 2π, prismatic joints never wrap, continuous joints are free).
+On an arm that is not redundant for the mask (no more coordinates than kept rows: isolated solutions), a cold solve's
+first attempt, the table's restarts and every second random restart run free of the clamped revolute joints' limits,
+and a solution they reach counts when turning its joints by multiples of 2π puts it inside the limits: an attempt held
+at the limits stalls at them on a target whose solution lies near several (_ik_kernels._free_limits).
 A cold solve starts from the entry of a fixed per-robot table of starts (home and 31 configurations drawn once from the
 middle 70% of each limited joint's range and from a whole turn of a joint that turns fully, _start_table) whose pose
 is nearest the target; a start that stalls is followed

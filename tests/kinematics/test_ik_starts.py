@@ -129,15 +129,50 @@ def test_cold_tail_of_an_arm_whose_joints_turn_once(tmp_path: Path) -> None:
     check_cold_tail(r, 0.80, 75)
 
 
-def check_cold_tail(r: Robot, first_ok: float, p99_iterations: float) -> None:
+def test_cold_tail_of_the_puma_through_the_numerical_solver() -> None:
+    # The Puma 560's limits (q2, q3 270°, q5 200°) put many targets' solutions near several limits at once; attempts
+    # free of the revolute limits whose solutions are turned into them (2026-12-18): on these 400 targets first
+    # attempt 80.0% -> 79.0%, p99 79 -> 104 iterations (the 4th largest of 400; on 10,000 targets, seeds 0 / 1,
+    # 110 / 116 -> 85 / 91, 99.99% -> 100% solved)
+    check_cold_tail(robot("puma560.yaml"), 0.76, 130, "numerical")
+
+
+def test_a_target_near_several_limits_is_found_free_of_them() -> None:
+    # Seed 1's target 8222 of 10,000 (2026-12-18): q1, q3, q5 within 1-6% of their limits; every attempt held at the
+    # limits stalled at one (0.034 m off after 100 restarts). A free attempt's solution, turned into the limits,
+    # answers it; verified here with fk and the limits.
+    r = robot("puma560.yaml")
+    t = random_targets(r, 1, 10000)[8222]
+    res = ik(r, t, method="numerical")
+    assert isinstance(res, IKResult)
+    assert res.success and res.restarts_used < 100
+    assert np.abs(fk(r, res.q)[:3, 3] - t[:3, 3]).max() <= 1e-9
+    assert np.abs(rotation_log(fk(r, res.q)[:3, :3] @ t[:3, :3].T)).max() <= 1e-9
+    assert r.within_limits(res.q)
+
+
+def test_a_solve_without_restarts_stays_inside_the_limits() -> None:
+    # A target beyond q2's upper limit (225°), from a start next to it: with no restart to follow, the one attempt is
+    # held at the limits and ends at the nearest pose inside them, q2 at its limit (a free attempt would reach the
+    # pose outside them).
+    r = robot("puma560.yaml")
+    q = np.radians([10.0, 230.0, -100.0, 20.0, 30.0, 40.0])
+    q0 = np.radians([10.0, 220.0, -100.0, 20.0, 30.0, 40.0])
+    res = ik(r, fk(r, q), q0=q0, restarts=0, method="numerical")
+    assert isinstance(res, IKResult)
+    assert not res.success and r.within_limits(res.q)
+    assert res.q[1] == pytest.approx(math.radians(225.0))
+
+
+def check_cold_tail(r: Robot, first_ok: float, p99_iterations: float, method: str = "auto") -> None:
     T = random_targets(r, 11, 400)
-    res = [ik(r, t) for t in T]
+    res = [ik(r, t, method=method) for t in T]
     assert all(isinstance(x, IKResult) and x.success for x in res)
     iters = np.array([x.iterations for x in res])
     restarts = np.array([x.restarts_used for x in res])
     assert np.mean(restarts == 0) >= first_ok
     assert np.percentile(iters, 99) <= p99_iterations
-    again = [ik(r, t) for t in T[:20]]  # deterministic
+    again = [ik(r, t, method=method) for t in T[:20]]  # deterministic
     for a, b in zip(res, again):
         assert isinstance(b, IKResult)
         np.testing.assert_array_equal(a.q, b.q)
