@@ -133,14 +133,16 @@ class CollisionWorld:
         self._order = np.zeros(self.n_pairs, dtype=np.int64)
 
     def _default_contacts(self, part_pairs: list[tuple[int, int]]) -> set[tuple[int, int]]:
-        """Pairs of a robot's links that both collide as they are drawn and already touch at the robot's home pose.
-        The drawn primitives are schematic (the joint cylinders of a wrist meet at its centre, a Cartesian robot's
-        rails cross), so such pairs are skipped, as MoveIt Setup Assistant skips a robot's "default" collisions; a
-        file that gives its links `collision:` shapes has every non-adjacent pair checked."""
+        """Pairs of a robot's links, neither with shapes a Pendant file listed, that already touch at the robot's home
+        pose. Drawn primitives are schematic (the joint cylinders of a wrist meet at its centre, a Cartesian robot's
+        rails cross), and a URDF's <collision> geometry is often conservative where a ROS package's SRDF, which URDF
+        cannot hold, disables the pair (Franka's capsules of links 1 and 3, 3 and 5, 5 and 7 overlap at every pose);
+        such pairs are skipped, as MoveIt Setup Assistant skips a robot's "default" collisions. A file that gives its
+        links `collision:` shapes has every non-adjacent pair checked."""
         pairs = [
             (a, b)
             for a, b in part_pairs
-            if self.parts[a].derived and self.parts[b].derived and self.parts[a].robot == self.parts[b].robot >= 0
+            if not self.parts[a].listed and not self.parts[b].listed and self.parts[a].robot == self.parts[b].robot >= 0
         ]
         if not pairs:
             return set()

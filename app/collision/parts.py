@@ -23,17 +23,18 @@ from app.robotfile.xacro_in import is_urdf_source
 @dataclass(frozen=True, eq=False)
 class Part:
     """One rigid thing that collides: a robot's link (robot: its index in the scene, frame: its fk_frames index) or a
-    body (robot = frame = -1), with its shapes in that frame (the world for a body); derived: the shapes are the drawn
-    ones (the viewer's primitives, a URDF link's visuals) rather than collision geometry the file gave."""
+    body (robot = frame = -1), with its shapes in that frame (the world for a body); listed: a Pendant file's
+    `collision:` keys gave the shapes (every pair of such links is checked), rather than the drawn ones or a URDF's
+    <collision> elements (a URDF cannot say which of its pairs to skip: see CollisionWorld._default_contacts)."""
 
     name: str
     robot: int
     frame: int
     shapes: tuple[CollisionShape, ...]
-    derived: bool = False
+    listed: bool = False
 
 
-Found = dict[int, tuple[list[CollisionShape], bool]]  # frame -> (its shapes, whether they are the drawn ones)
+Found = dict[int, list[CollisionShape]]  # frame -> its shapes
 
 
 def _drawn(robot: Robot) -> Found:
@@ -41,7 +42,7 @@ def _drawn(robot: Robot) -> Found:
     out: Found = {}
     for s in robot_shapes(robot):
         frame, T = (robot.tip + 1, robot.tool @ s.T) if s.frame == nj + 1 else (s.frame, s.T)
-        out.setdefault(frame, ([], True))[0].append(CollisionShape(s.kind, s.size, T))
+        out.setdefault(frame, []).append(CollisionShape(s.kind, s.size, T))
     return out
 
 
@@ -63,7 +64,7 @@ def _urdf(robot: Robot, mesh_root: str | None) -> Found:
                 mesh = MeshData(np.asarray(m.vertices), np.asarray(m.faces), v.link)
                 this.setdefault(v.frame, []).append(CollisionShape("mesh", (), v.T_frame_visual, mesh))
         for frame, shapes in this.items():
-            found.setdefault(frame, (shapes, not collision))
+            found.setdefault(frame, shapes)
     return found
 
 
@@ -79,13 +80,9 @@ def robot_parts(robot: Robot, index: int = 0, prefix: str = "", mesh_root: str |
     out = []
     for frame, name in enumerate(link_names(robot)):
         given = robot.collision.shapes(frame) if robot.collision is not None else None
-        if given is not None:
-            shapes, derived = tuple(given), False
-        else:
-            drawn, derived = fallback.get(frame, ([], True))
-            shapes = tuple(drawn)
+        shapes = tuple(given) if given is not None else tuple(fallback.get(frame, ()))
         if shapes:
-            out.append(Part(prefix + name, index, frame, shapes, derived))
+            out.append(Part(prefix + name, index, frame, shapes, given is not None))
     return out
 
 

@@ -106,6 +106,46 @@ def test_allowed_pair_is_skipped() -> None:
     assert world(robot).n_pairs == world(plain).n_pairs - 1
 
 
+# Four links along z, turning about x: link 1's and link 3's <collision> spheres (radius 0.12, centres 0.1 m apart
+# whatever q: l3's sits on J2's axis) overlap at every pose, as Franka's capsules of links 1 and 3 do (franka_ros
+# panda.urdf.xacro: 300 of 300 random poses, 2026-12-18); link 1's sphere and link 4's box only meet when it folds.
+_URDF3 = """<?xml version="1.0"?>
+<robot name="three">
+  <link name="l0"/>
+  <link name="l1"><collision><origin xyz="0 0 0.1"/><geometry><sphere radius="0.12"/></geometry></collision></link>
+  <link name="l2"/>
+  <link name="l3"><collision><geometry><sphere radius="0.12"/></geometry></collision></link>
+  <link name="l4"><collision><origin xyz="0 0 0.2"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <joint name="J1" type="revolute"><parent link="l0"/><child link="l1"/><axis xyz="1 0 0"/>
+    <limit lower="-3.1" upper="3.1" effort="1" velocity="1"/></joint>
+  <joint name="J2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.2"/><axis xyz="1 0 0"/>
+    <limit lower="-3.1" upper="3.1" effort="1" velocity="1"/></joint>
+  <joint name="J3" type="revolute"><parent link="l2"/><child link="l3"/><axis xyz="1 0 0"/>
+    <limit lower="-3.1" upper="3.1" effort="1" velocity="1"/></joint>
+  <joint name="J4" type="revolute"><parent link="l3"/><child link="l4"/><axis xyz="1 0 0"/>
+    <limit lower="-3.1" upper="3.1" effort="1" velocity="1"/></joint>
+</robot>
+"""
+
+
+def test_urdf_collision_pairs_touching_at_home_are_skipped(tmp_path: Path) -> None:
+    path = tmp_path / "three.urdf"
+    path.write_text(_URDF3)
+    robot = app.load_robot(path)
+    # l1 (frame 1) and l3 (frame 3) are not adjacent, and their spheres overlap by 0.14 m at every pose: a URDF
+    # cannot list the pair as allowed (a ROS package's SRDF does), so it is skipped as a "default" collision
+    assert not app.in_collision(robot, robot.home)
+    rng = np.random.default_rng(11)
+    for q in rng.uniform(-3.1, 3.1, (100, 4)):
+        assert {"J1", "J3"} not in [{c.a, c.b} for c in app.collisions(robot, q)]
+    # every other pair is still checked. Link 4's box is centred 0.2 m out along its z from J2's axis (z = 0.2): at
+    # q = 0 it is at z = 0.4, 0.3 from link 1's sphere (at z = 0.1), beyond 0.12 + 0.05; folded back (q2 = 180° - 3°)
+    # its centre comes to (0, -0.2 sin 3°, 0.2 - 0.2 cos 3°) = (0, -0.0105, 0.0003), 0.1005 from the sphere's: a contact
+    assert not app.in_collision(robot, np.zeros(4))
+    folded = np.array([0.0, math.radians(177), 0.0, 0.0])
+    assert [{c.a, c.b} for c in app.collisions(robot, folded)] == [{"J1", "J4"}]
+
+
 def test_check_path_finds_the_first_colliding_sample() -> None:
     robot = robot_from_yaml(FOLD)
     # q2 = 90° stands link 2 up from link 1's end; q3 sweeping 0 → 180° swings link 3 down onto link 2, its end
