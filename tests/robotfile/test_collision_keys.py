@@ -51,7 +51,7 @@ def test_keys_in_the_file_length_unit() -> None:
 def test_a_link_without_collision_uses_its_drawn_shapes() -> None:
     robot = robot_from_yaml(MM_ROBOT.replace(", collision: [{capsule: {radius: 15, length: 200}}]", ""))
     parts = {p.name: p for p in world(robot).parts}
-    assert not parts["J1"].derived and parts["J2"].derived
+    assert parts["J1"].listed and not parts["J2"].listed
     assert {s.kind for s in parts["J2"].shapes} <= {"cylinder", "sphere", "box"}
 
 
@@ -109,7 +109,9 @@ def test_urdf_collision_primitives(tmp_path: Path) -> None:
     assert [s.kind for s in parts["base"].shapes] == ["box"] and parts["base"].shapes[0].size == (1.0, 1.0, 0.1)
     assert [s.kind for s in parts["shoulder"].shapes] == ["cylinder"]
     assert parts["shoulder"].shapes[0].size == (0.05, 0.5)
-    assert parts["elbow"].shapes[0].size == (0.1,) and not parts["elbow"].derived
+    # its <collision> sphere, not its <visual>; a URDF's shapes are not a Pendant file's list (pairs touching at home
+    # are skipped: CollisionWorld._default_contacts)
+    assert parts["elbow"].shapes[0].size == (0.1,) and not parts["elbow"].listed
     # The only pair that is not parent/child: the base box against the sphere. Both joints turn about y, which takes
     # z to u(θ) = (sin θ, 0, cos θ): the sphere's centre is (0, 0, 0.2) + 0.5 u(q1) + 0.4 u(q1 + q2), and its
     # distance to the box (centre (0, 0, -0.05), half edges 0.5, 0.5, 0.05) is |max(|p - c| - h, 0)| - 0.1.
