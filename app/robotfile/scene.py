@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import math
 import os
 import re
@@ -25,7 +26,7 @@ from app.kinematics.shapes import CollisionShape, MeshData, ShapeKind
 from . import expr
 from .collision import BASE_NAME, BODY_SHAPES, read_allowed, read_shape_of
 from .errors import Collector, RobotFileError
-from .loader import check_limits, load_robot, robot_from_node
+from .loader import ROBOT_KEYS, check_limits, load_robot, robot_from_node
 from .nodes import V, compile_quantity, compose, is_scene, read_color, read_text, read_transform, read_units
 
 LoopMode = Literal["none", "loop", "pingpong"]
@@ -518,6 +519,39 @@ def scene_from_yaml(text: str, file: str = "<text>", base_dir: str | os.PathLike
     return scene_from_node(compose(text, file), Path(base_dir), source=None)
 
 
+_OWN_KEYS = frozenset(k.lower() for k in (*ROBOT_KEYS, *SCENE_KEYS))
+_LISTED_UNREAD = 1 << 20  # [bytes] a YAML file larger than this is listed without being read
+
+
+def may_be_pendant_yaml(path: str | os.PathLike[str]) -> bool:
+    """Whether a .yaml file in a served folder may be a Pendant robot or scene file (the picker lists it): a mapping
+    with `joints` or `robots`, or two other of their top-level keys (any case), or a file that does not read as YAML,
+    is empty, or is large (listed, so that its error is shown). Any other mapping, or a list, is another program's
+    file: a ROS package's joint_limits.yaml, inertial.yaml or rosdoc.yaml, a CI workflow (whose `name` is one of
+    ours). Read again only when the file changed: the server's watcher lists its folders four times a second."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return True
+    return _may_be_pendant_yaml(os.fspath(path), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=4096)
+def _may_be_pendant_yaml(path: str, mtime_ns: int, size: int) -> bool:
+    """may_be_pendant_yaml for the file as it is at (mtime_ns, size)."""
+    if size > _LISTED_UNREAD:
+        return True
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = yaml.load(f, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return True
+    if isinstance(data, dict):
+        keys = {str(k).lower() for k in data} & _OWN_KEYS
+        return not data or "joints" in keys or "robots" in keys or len(keys) >= 2
+    return not isinstance(data, list) or not data
+
+
 def load_scene(path: str | os.PathLike[str]) -> Scene:
     """Load a scene file, or a plain robot file (.yaml/.yml/.urdf/.xacro) as a scene of one robot. SI units.
 
@@ -535,4 +569,13 @@ def load_scene(path: str | os.PathLike[str]) -> Scene:
     return scene_from_node(root, p.parent, default_name=p.stem, source=file)
 
 
-__all__ = ["Body", "Motion", "RobotFileError", "Scene", "SceneRobot", "load_scene", "scene_from_yaml"]
+__all__ = [
+    "Body",
+    "Motion",
+    "RobotFileError",
+    "Scene",
+    "SceneRobot",
+    "load_scene",
+    "may_be_pendant_yaml",
+    "scene_from_yaml",
+]

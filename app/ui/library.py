@@ -19,7 +19,7 @@ from pathlib import Path
 
 from app.robotfile import load_scene
 from app.robotfile.errors import RobotFileError
-from app.robotfile.scene import Scene
+from app.robotfile.scene import Scene, may_be_pendant_yaml
 from app.robotfile.xacro_in import URDF_SUFFIXES, defines_a_robot
 
 from .meshes import MeshCache
@@ -84,7 +84,11 @@ class Library:
         used: set[str] = set()
         for root in self.roots:
             if root.is_dir():
-                files = sorted(p for p in root.rglob("*") if p.suffix.lower() in SUFFIXES and _is_robot(p))
+                files = sorted(
+                    p
+                    for p in root.rglob("*")
+                    if p.suffix.lower() in SUFFIXES and not _hidden(p.relative_to(root)) and _is_robot(p)
+                )
             else:
                 files = [root] if root.exists() else []
             for path in files:
@@ -249,11 +253,20 @@ class Library:
 
 
 def _is_robot(path: Path) -> bool:
-    """A file of a folder that the picker lists: not a sidecar, and not one of the macro files a xacro robot includes
-    (a ROS package's urdf/ folder holds both; xacro_in.defines_a_robot)."""
+    """A file of a folder that the picker lists: not a sidecar, not one of the macro files a xacro robot includes
+    (a ROS package's urdf/ folder holds both; xacro_in.defines_a_robot), and not another program's YAML (its config/
+    folder: scene.may_be_pendant_yaml)."""
     if _is_sidecar(path) or not path.is_file():
         return False
-    return path.suffix.lower() != ".xacro" or defines_a_robot(path)
+    suffix = path.suffix.lower()
+    if suffix == ".xacro":
+        return defines_a_robot(path)
+    return suffix not in (".yaml", ".yml") or may_be_pendant_yaml(path)
+
+
+def _hidden(rel: Path) -> bool:
+    """Whether a path below a served folder lies in a hidden folder (.git, .github: a cloned repository's)."""
+    return any(part.startswith(".") for part in rel.parts[:-1])
 
 
 def _is_sidecar(path: Path) -> bool:

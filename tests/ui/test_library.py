@@ -60,3 +60,33 @@ def test_urdf_meshes_are_read_in_the_background_once_released() -> None:
     before = lib.meshes.nbytes
     assert lib.meshes.robot(str(entry.path), entry.scene.robots[0].robot.color or PALETTE[0]).meshes
     assert lib.meshes.nbytes == before  # what a tab draws was encoded by the reader already
+
+
+def test_a_ros_package_folder_lists_its_robots_not_its_other_yaml(tmp_path: Path) -> None:
+    # franka_ros's franka_description holds robots/panda/joint_limits.yaml (a mapping of joint names),
+    # robots/common/inertial.yaml and rosdoc.yaml (a list); a cloned repository has .github/workflows/*.yml, whose
+    # `name` is one of a robot file's keys
+    pkg = tmp_path / "franka_description"
+    files = {
+        "robots/panda/joint_limits.yaml": "joint1:\n  limit: {lower: -2.9, upper: 2.9}\n",
+        "robots/common/inertial.yaml": "link0:\n  mass: 2.9\n",
+        "rosdoc.yaml": "- builder: doxygen\n  output_dir: c++\n",
+        ".github/workflows/ci.yml": "name: CI\non: [push]\njobs: {}\n",
+        "robots/arm.yaml": (ROBOTS / "scara.yaml").read_text(),
+        "robots/cell.yaml": "robots:\n  - {file: arm.yaml}\n",
+        "robots/draft.yaml": "name: my arm\nunits: {length: mm, angle: deg}\n",  # joints still to be written
+        "robots/typo.yaml": "name: [unclosed\n",  # listed, so that its error is shown
+        "robots/empty.yaml": "",
+    }
+    for rel, text in files.items():
+        (pkg / rel).parent.mkdir(parents=True, exist_ok=True)
+        (pkg / rel).write_text(text)
+    lib = Library.from_paths([pkg])
+    assert lib.keys() == ["robots/arm.yaml", "robots/cell.yaml", "robots/draft.yaml", "robots/empty.yaml",
+                          "robots/typo.yaml"]  # fmt: skip
+    arm, typo = lib.get("robots/arm.yaml"), lib.get("robots/typo.yaml")
+    assert arm is not None and arm.scene is not None and typo is not None and typo.scene is None
+    # a file that becomes a robot file is listed at the next scan (the test is kept per file state)
+    (pkg / "robots/common/inertial.yaml").write_text((ROBOTS / "fanuc.yaml").read_text())
+    lib.scan()
+    assert "robots/common/inertial.yaml" in lib.keys()
