@@ -429,9 +429,18 @@ def _candidates(tree: _Tree) -> list[str]:
     file_order = {lk.name: i for i, lk in enumerate(tree.model.links)}
     leaves = [lk.name for lk in tree.model.links if lk.name not in parents and tree.depth.get(lk.name, 0) > 0]
     # ties: the link farthest from its joint's frame first (Franka's panda_link8, 0.107 m out, before the
-    # panda_link7_sc that only turns link 7's frame for self-collision), then file order
+    # panda_link7_sc that only turns link 7's frame for self-collision), then the one more joints down the tree (UR's
+    # ROS 2 tool0, after flange, before ft_frame, both at wrist 3's origin), then file order
     reach = {n: round(float(np.linalg.norm(tree.link_frame[n][1][:3, 3])), 9) for n in leaves}
-    return sorted(leaves, key=lambda n: (-tree.depth[n], -reach[n], file_order[n]))
+    parent = {j.child: j.parent for j in tree.model.joints}
+
+    def hops(link: str) -> int:
+        k = 0
+        while link in parent:
+            link, k = parent[link], k + 1
+        return k
+
+    return sorted(leaves, key=lambda n: (-tree.depth[n], -reach[n], -hops(n), file_order[n]))
 
 
 def _read(path: str | Path) -> tuple[Path, _Tree, str | None]:
@@ -449,8 +458,8 @@ def _default_tip(tree: _Tree) -> str:
 
 def tip_candidates(path: str | Path) -> list[str]:
     """Links that end a chain of movable joints, longest chain first, ties farthest from their joint's frame first,
-    then in file order: the default tip first, then the alternatives (any link name is accepted as a tip); empty
-    when no joint moves."""
+    then the most joints (fixed ones too) from the root, then in file order: the default tip first, then the
+    alternatives (any link name is accepted as a tip); empty when no joint moves."""
     return _candidates(_read(path)[1])
 
 

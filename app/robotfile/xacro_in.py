@@ -32,7 +32,8 @@ XACRO_TEMPLATES: dict[str, str] = {
     "xacro_unavailable": "xacro files need the 'xacro' package: pip install xacro",
     "xacro_error": "xacro could not expand this file: {reason}",
     "xacro_package": "$(find {package}): package '{package}' not found (searched {searched})",
-    "xacro_arg": "xacro argument '{arg}' has no default; give it in {sidecar} ('xacro_args: {{{arg}: VALUE}}')",
+    "xacro_arg": "xacro argument '{arg}' has no value where it is used (no default, or a default declared after "
+    "that use, as launch files pass it); give it in {sidecar} ('xacro_args: {{{arg}: VALUE}}')",
 }
 register(XACRO_TEMPLATES)
 

@@ -352,6 +352,18 @@ def test_import_tie_broken_by_the_link_farthest_from_its_joint(tmp_path: Path) -
     robot = load_urdf(path)
     np.testing.assert_allclose(robot.tool[:3, 3], [0, 0, 0.107], atol=1e-15)
     _assert_import_matches(path, robot, "l8")
+    # Universal Robots' ROS 2 ur_macro.xacro: wrist_3_link's children ft_frame (turned by pi about x) and flange
+    # (turned), whose child is tool0 (turned back): all at wrist 3's origin. tool0, two joints down, is the tool.
+    ur = "\n".join(
+        [
+            _links("b", "w3", "ft_frame", "flange", "tool0"),
+            _joint("j6", "revolute", "b", "w3", "0 0 0.1"),
+            _joint("ft", "fixed", "w3", "ft_frame", rpy="3.141592653589793 0 0"),
+            _joint("fl", "fixed", "w3", "flange", rpy="0 -1.5707963267948966 -1.5707963267948966"),
+            _joint("t0", "fixed", "flange", "tool0", rpy="1.5707963267948966 0 1.5707963267948966"),
+        ]
+    )
+    assert tip_candidates(_write(tmp_path, ur, name="ur.urdf")) == ["tool0", "ft_frame"]
 
 
 def test_import_sidecar_chooses_tip(tmp_path: Path) -> None:

@@ -98,7 +98,8 @@ def test_arguments_come_from_the_sidecar(tmp_path: Path) -> None:
         load_robot(top)
     assert e.value.code == "xacro_arg" and e.value.file == str(top)
     assert str(e.value).endswith(
-        "xacro argument 'height' has no default; give it in arm.pendant.yaml ('xacro_args: {height: VALUE}')"
+        "xacro argument 'height' has no value where it is used (no default, or a default declared after that use, "
+        "as launch files pass it); give it in arm.pendant.yaml ('xacro_args: {height: VALUE}')"
     )
     (tmp_path / "arm.pendant.yaml").write_text("xacro_args: {height: 0.4}\ntip: l1\n")
     r = load_robot(top)
@@ -106,6 +107,19 @@ def test_arguments_come_from_the_sidecar(tmp_path: Path) -> None:
     (tmp_path / "arm.pendant.yaml").write_text("xacro_args: [0.4]\n")
     with pytest.raises(RobotFileError, match="xacro_args"):
         load_robot(top)
+    # Universal Robots' ROS 2 ur.urdf.xacro names its robot "$(arg name)" on <robot>, and declares name's default
+    # inside it: xacro reads the attribute first, so the launch files pass name:=...; the sidecar does here
+    late = tmp_path / "late.urdf.xacro"
+    late.write_text(
+        HEAD.replace('name="r"', 'name="$(arg name)"') + '<xacro:arg name="name" default="ur"/>\n'
+        + '<xacro:property name="z" value="0.3"/>\n' + ONE_JOINT
+        + "</robot>\n"
+    )  # fmt: skip
+    with pytest.raises(RobotFileError) as e:
+        load_robot(late)
+    assert e.value.code == "xacro_arg" and "'name'" in str(e.value) and "late.urdf.pendant.yaml" in str(e.value)
+    (tmp_path / "late.urdf.pendant.yaml").write_text("xacro_args: {name: ur5e}\n")
+    assert load_robot(late).name == "ur5e"
 
 
 @pytest.mark.parametrize(

@@ -78,7 +78,7 @@ ERRORS: dict[str, str] = {
     "xacro_unavailable": "读取 xacro 文件需要 'xacro' 软件包：pip install xacro",
     "xacro_error": "xacro 无法展开此文件：{reason}",
     "xacro_package": "$(find {package})：找不到软件包 '{package}'（已搜索 {searched}）",
-    "xacro_arg": "xacro 参数 '{arg}' 没有默认值；请在 {sidecar} 中给出（'xacro_args: {{{arg}: 值}}'）",
+    "xacro_arg": "xacro 参数 '{arg}' 在使用处没有值（没有默认值，或默认值声明在使用之后，要由启动文件传入）；请在 {sidecar} 中给出（'xacro_args: {{{arg}: 值}}'）",
     "urdf_root": "根元素必须是 <robot>，实际为 <{tag}>",
     "urdf_missing_attr": "缺少属性 '{attr}'",
     "urdf_numbers": '{attr}="{text}"：应为 {count} 个有限数值',
