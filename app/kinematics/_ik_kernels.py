@@ -6,7 +6,8 @@ Everything a solve needs runs inside one compiled call, so an iteration costs we
 Per coordinate limits `L` (n, 4):
     L[j, 0], L[j, 1]   lo, hi [rad | m] (inclusive; ±inf for a continuous joint)
     L[j, 2]            mode: 0 clamp into [lo, hi], 1 wrap by 2π into [lo, hi] (a revolute joint whose range covers a
-                       full turn), 2 free (continuous, no limits)
+                       full turn), 2 free (continuous, no limits), 3 free for this attempt, its limits still [lo, hi]
+                       (a free attempt's limits, _free_limits)
     L[j, 3]            1.0 for a revolute coordinate (the only ones a 2π representative is chosen for)
 Solve parameters `S` (NS + 6 + NT + K·(n + 12),): S[0:NS] = tol, max_iter, restarts, seed, then the six mask
 weights, then the start table: K, cold (1.0: the first attempt starts from the table entry whose pose is nearest the
@@ -59,6 +60,13 @@ _STALL_FAR = 1e-8
 # A solve whose best attempt failed with a cost below _NEAR (errors below ~1e-5 m | rad) continues from that point
 # without the stall rule once more (_solve_core).
 _NEAR = 1e-10
+# A free attempt (_free_limits) whose cost fell below _OUT_COST (errors of ~3 cm | 0.03 rad) with a coordinate
+# _OUT_MARGIN [rad] outside its limits, no turn by 2π bringing it inside (_outside), is converging to a solution the
+# limits exclude: it is given up there (replayed 2026-12-18, 3,000 targets, seed 1, LM-iteration p99 / mean: Puma 560
+# 83 / 13.7 -> 68 / 13.0, the toolbox's IRB140 176 -> 159, Orion5 123 -> 115; 4 of 1,216 free attempts that would
+# have succeeded were given up on 500 Puma targets, 1,077 of 8,463 iterations saved on those that failed).
+_OUT_COST = 1e-3
+_OUT_MARGIN = 0.2
 _TABLE_FIRST = 8  # restarts that take the start table's entries; later ones are uniform random starts
 _STEP_MAX = 1.0  # largest joint step of an iteration [rad | m]: a longer one is scaled down (the same direction)
 _TWO_PI = 2.0 * math.pi
@@ -142,20 +150,27 @@ def _norms(e, w):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
+def _toward(x, lo, hi):  # pragma: no cover - compiled
+    """x [rad] turned towards the range [lo, hi]: above it the largest x − 2πk <= hi, below it the smallest x + 2πk >=
+    lo, else x itself; inside the range whenever some turn of x is."""
+    if x > hi:
+        return x - _TWO_PI * math.ceil((x - hi) / _TWO_PI)
+    if x < lo:
+        return x + _TWO_PI * math.ceil((lo - x) / _TWO_PI)
+    return x
+
+
+@njit(cache=True, inline="always")
 def _project(q, L):  # pragma: no cover - compiled
     """q (n,) <- q moved into its limits: clamped, wrapped by 2π (mode 1) or left alone (mode 2)."""
     for j in range(q.shape[0]):
         mode = L[j, 2]
         lo = L[j, 0]
         hi = L[j, 1]
-        if mode == 2.0:
+        if mode >= 2.0:
             continue
         if mode == 1.0:
-            # the range covers a full turn, so some representative q + 2πk lies inside it
-            if q[j] > hi:
-                q[j] -= _TWO_PI * math.ceil((q[j] - hi) / _TWO_PI)
-            elif q[j] < lo:
-                q[j] += _TWO_PI * math.ceil((lo - q[j]) / _TWO_PI)
+            q[j] = _toward(q[j], lo, hi)  # the range covers a full turn: this representative lies inside it
         if q[j] > hi:
             q[j] = hi
         elif q[j] < lo:
@@ -319,6 +334,25 @@ def _pose(C, P, path, q, T, axes, orig):  # pragma: no cover - compiled
         _mul_full(T, C[m + 1])
 
 
+@njit(cache=True, inline="always")
+def _outside(q, L):  # pragma: no cover - compiled
+    """How far q (n,) lies outside the limits of its mode-3 coordinates (a free attempt's, _free_limits) [rad]: the
+    largest over them of the distance from q_j, or from q_j turned by 2π towards the range, to the nearest limit; 0
+    when every such coordinate has a turn inside its limits."""
+    far = 0.0
+    for j in range(q.shape[0]):
+        if L[j, 2] != 3.0:
+            continue
+        lo = L[j, 0]
+        hi = L[j, 1]
+        c = _toward(q[j], lo, hi)
+        if lo <= c <= hi:
+            continue
+        d = min(abs(q[j] - lo), abs(q[j] - hi), abs(c - lo), abs(c - hi))
+        far = max(far, d)
+    return far
+
+
 @njit(cache=True)
 def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, stall):  # pragma: no cover
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping,
@@ -354,6 +388,10 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
     ring[0] = cost
     moved = True  # the point moved since JᵀWJ and JᵀWe were formed (after a rejected step they still hold)
     scale = 1.0
+    free = False  # a free attempt (_free_limits): some coordinate's limits are kept for _outside only
+    for j in range(n):
+        if L[j, 2] == 3.0:
+            free = True
     while it < max_iter:
         it += 1
         # the linear algebra with n a constant for the common sizes: its loops unroll (see _factor)
@@ -390,6 +428,8 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
             res[0], res[1], res[2] = pe, re, cost
             if pe <= tol and re <= tol:
                 return it, True
+            if free and cost < _OUT_COST and _outside(q, L) > _OUT_MARGIN:
+                return it, False  # a free attempt nearing a solution that no turn by 2π brings inside the limits
             mu = max(mu * _MU_DOWN, _MU_MIN)
         else:
             mu *= _MU_UP
@@ -494,7 +534,7 @@ def _next_entry(order, starts, L):  # pragma: no cover - compiled
 
 @njit(cache=True, inline="always")
 def _free_limits(L, w):  # pragma: no cover - compiled
-    """The limits of a free attempt: L (n, 4) with every clamped revolute coordinate made free (mode 2), or an empty
+    """The limits of a free attempt: L (n, 4) with every clamped revolute coordinate made free (mode 3), or an empty
     (0, 4) array where there are none or the arm is redundant for the mask (more coordinates than rows w keeps).
 
     A non-redundant arm has isolated solutions; free of its limits, an attempt converges to one of them far more
@@ -519,7 +559,7 @@ def _free_limits(L, w):  # pragma: no cover - compiled
     Lf = L.copy()
     for j in range(n):
         if L[j, 2] == 0.0 and L[j, 3] == 1.0:
-            Lf[j, 2] = 2.0
+            Lf[j, 2] = 3.0
     return Lf
 
 
@@ -546,11 +586,7 @@ def _turn_inside(q, L):  # pragma: no cover - compiled
         lo = L[j, 0]
         hi = L[j, 1]
         if L[j, 2] == 0.0 and L[j, 3] == 1.0:
-            c = q[j]
-            if c > hi:
-                c -= _TWO_PI * math.ceil((c - hi) / _TWO_PI)
-            elif c < lo:
-                c += _TWO_PI * math.ceil((lo - c) / _TWO_PI)
+            c = _toward(q[j], lo, hi)
             if lo <= c <= hi:
                 q[j] = c
         if L[j, 2] != 2.0 and not (lo <= q[j] <= hi):
