@@ -41,8 +41,9 @@ DEFAULT_ROBOTS = ("puma560", "panda", "stanford", "fanuc", "scara", "cartesian",
 
 
 def load(name: str) -> Robot:
-    """robots/<name>.yaml."""
-    robot: Robot = load_robot(ROOT / "robots" / f"{name}.yaml")
+    """robots/<name>.yaml, or the robot file at name when it is a path (ends in .yaml or .urdf, or has a '/')."""
+    path = Path(name) if "/" in name or name.endswith((".yaml", ".urdf")) else ROOT / "robots" / f"{name}.yaml"
+    robot: Robot = load_robot(path)
     return robot
 
 
