@@ -29,7 +29,7 @@ to ~9% of the closed form's samples (perf, 2026-12-17 evening, docs/benchmarks.m
 Scratch: numba allocates every np.empty of a kernel on the heap (~75-160 ns each here, with its release), and one
 ik_solutions call made ~45 of them. So the root finders write into a workspace the caller allocates once: ws
 (WS + k + 1, 4, 4) for a path of k joints, blocks 0 … WS-1 the finders' 4 × 4 matrices and rows of four (vectors of
-2 or 3), then fk's frames (_kernels.fk_resume's W); vs (NV, 16), rows for longer vectors (q, fk's qv (k + 1,), the
+2 or 3), then fk's frames (fk_resume's W); vs (NV, 16), rows for longer vectors (q, fk's qv (k + 1,), the
 error e; a closed form has k = n <= 6). The values computed are the same operations in the same order as with
 fresh arrays (the same bits); solve_all allocates a workspace for its callers.
 """
@@ -42,7 +42,7 @@ import numpy as np
 
 from ._ik_kernels import _log_err, _norms
 from ._jit import njit
-from ._kernels import _fk_into, fk_resume
+from ._kernels import _fk_into, _mul_const, _mul_full
 
 SPHERICAL = 1
 PARALLEL = 2
@@ -160,8 +160,8 @@ def _plane(Kc, x):  # pragma: no cover - compiled
 @njit(cache=True, inline="always")
 def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
     """The planar 2R Rz(v_a) · Kc · Rz(v_b) · x = y in the xy plane (Kc maps z to ±z): rows (v_a, v_b, cross) into
-    out (2, 3), cross = (link 1 × link 2) · z, the elbow's side; returns (count, flags). x, y (3,) points; only their
-    xy parts enter."""
+    out (4, 3+), cross = (link 1 × link 2) · z, the elbow's side, and (cos v_b, sin v_b) into out[2 + row, 0:2];
+    returns (count, flags). x, y (3,) points; only their xy parts enter."""
     p0, p1, u10, u11, u20, u21 = _plane(Kc, x)
     A = 2.0 * (p0 * u10 + p1 * u11)
     B = 2.0 * (p0 * u20 + p1 * u21)
@@ -171,10 +171,14 @@ def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
         return 0, flags  # k = -1 needs zero-length links, which detection rules out
     ay = math.atan2(y[1], y[0])
     for j in range(k):
-        g0, g1, cross = _elbow(Kc, x, r2[j])
+        c = math.cos(r2[j])
+        s = math.sin(r2[j])
+        g0, g1, cross = _elbow_cs(Kc, x, c, s)
         out[j, 0] = ay - math.atan2(g1, g0)
         out[j, 1] = r2[j]
         out[j, 2] = cross
+        out[2 + j, 0] = c
+        out[2 + j, 1] = s
     return k, flags
 
 
@@ -182,9 +186,13 @@ def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
 def _elbow(Kc, x, v_b):  # pragma: no cover - compiled
     """(g0, g1, cross) of the planar 2R of _planar at its second joint's value v_b: g the xy of Kc · Rz(v_b) · x,
     cross = (link 1 × link 2) · z, the elbow's side (the configuration's sign)."""
+    return _elbow_cs(Kc, x, math.cos(v_b), math.sin(v_b))
+
+
+@njit(cache=True, inline="always")
+def _elbow_cs(Kc, x, c, s):  # pragma: no cover - compiled
+    """_elbow at the v_b with c = cos v_b, s = sin v_b."""
     p0, p1, u10, u11, u20, u21 = _plane(Kc, x)
-    c = math.cos(v_b)
-    s = math.sin(v_b)
     g0 = p0 + c * u10 + s * u20
     g1 = p1 + c * u11 + s * u21
     return g0, g1, p0 * (g1 - p1) - p1 * (g0 - p0)
@@ -192,9 +200,9 @@ def _elbow(Kc, x, v_b):  # pragma: no cover - compiled
 
 @njit(cache=True, inline="always")
 def _wrist(Q, K45, K56, v4_ref, r2, out, M, N, Z):  # pragma: no cover - compiled
-    """Rz(v4) · K45 · Rz(v5) · K56 · Rz(v6) = Q (rotations; Q (3+, 3+)): rows (v4, v5, v6, bend) into out (2+, 4),
-    bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend; returns (count, flags). M, N, Z (4, 4)
-    scratch. Paden–Kahan
+    """Rz(v4) · K45 · Rz(v5) · K56 · Rz(v6) = Q (rotations; Q (3+, 3+)): rows (v4, v5, v6, bend) into out (4, 4),
+    bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend, and (cos v4, sin v4, cos v5, sin v5) into
+    out[2 + row]; returns (count, flags). M, N, Z (4, 4) scratch. Paden–Kahan
     subproblem 2 for axis 6's direction, then v6 (Murray, Li & Sastry, A Mathematical Introduction to Robotic
     Manipulation, 1994, sec. 3.3)."""
     u0, u1, u2, m0, m1, m2, um = _axes(K45, K56)
@@ -223,7 +231,9 @@ def _wrist(Q, K45, K56, v4_ref, r2, out, M, N, Z):  # pragma: no cover - compile
             if gxy <= 1e-9:
                 flags |= FLAG_WRIST
         # N = (Rz(v4) · K45 · Rz(v5) · K56)ᵀ · Q: a rotation about z by v6
-        _mrz(Z, v4, M)
+        c4 = math.cos(v4)
+        s4 = math.sin(v4)
+        _mrz_cs(Z, c4, s4, M)
         _mm(M, K45, N)
         _mrz_cs(N, c5, s5, M)
         _mm(M, K56, N)
@@ -233,6 +243,10 @@ def _wrist(Q, K45, K56, v4_ref, r2, out, M, N, Z):  # pragma: no cover - compile
         out[j, 1] = v5
         out[j, 2] = math.atan2(n10, n00)
         out[j, 3] = bend
+        out[2 + j, 0] = c4
+        out[2 + j, 1] = s4
+        out[2 + j, 2] = c5
+        out[2 + j, 3] = s5
     return k, flags
 
 
@@ -268,7 +282,7 @@ def _bend_cs(K45, K56, c, s):  # pragma: no cover - compiled
     return h0, h1, u1 * h0 - u0 * h1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _wrist_target(F, Tt, E, Q):  # pragma: no cover - compiled
     """Q (3, 3) <- F.Rᵀ · R_t · E.Rᵀ: the rotation the wrist must make from joint 4's frame F to the target."""
     for a in range(3):
@@ -280,7 +294,7 @@ def _wrist_target(F, Tt, E, Q):  # pragma: no cover - compiled
             Q[a, b] = acc
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _centres(G, vec, Tt, w1, x, y6, W):  # pragma: no cover - compiled
     """w1 (3+,) <- the wrist centre of target Tt in joint 1's frame before its motion; x (3+,) <- the wrist centre in
     joint 3's moving frame (a constant of the arm): _spherical's points. y6, W (3+,) scratch."""
@@ -296,8 +310,12 @@ def _centres(G, vec, Tt, w1, x, y6, W):  # pragma: no cover - compiled
 @njit(cache=True)
 def _shoulder(vec, w1, v1):  # pragma: no cover - compiled
     """(z0, z1, front): the xy of the wrist centre in joint 1's moving frame at v1, and whether it lies in front."""
-    c = math.cos(v1)
-    s = math.sin(v1)
+    return _shoulder_cs(vec, w1, math.cos(v1), math.sin(v1))
+
+
+@njit(cache=True, inline="always")
+def _shoulder_cs(vec, w1, c, s):  # pragma: no cover - compiled
+    """_shoulder at the v1 with c = cos v1, s = sin v1."""
     z0 = c * w1[0] + s * w1[1]
     z1 = -s * w1[0] + c * w1[1]
     return z0, z1, vec[7] * z0 + vec[8] * z1 >= 0.0
@@ -307,7 +325,9 @@ def _shoulder(vec, w1, v1):  # pragma: no cover - compiled
 def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     """All (v1 … v6) of a spherical-wrist arm into V[:, 0:6] (MAX_ROOTS, 9+) and their configurations into V[:, 8]
     (CODE_*: see ik_geometry.Config for the signs); returns (count, flags). vec[6] = σ, vec[7:9] the front direction
-    (xy in joint 1's moving frame). ws: the workspace (module docstring)."""
+    (xy in joint 1's moving frame). ws: the workspace (module docstring). A V of 27 columns or more also gets each
+    root's known angles in V[:, 9:27] (roots_into's layout): v1 … v5 with their cos and sin (each computed once, for
+    the root and for fk), and v6 as NaN (v6 comes from an atan2: its cos and sin are not known)."""
     flags = 0
     E = G[6]
     w1, x, r2, v1s = ws[0, 0], ws[0, 1], ws[0, 2], ws[0, 3]  # rows of four: points and root pairs
@@ -335,23 +355,30 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     for j in range(max(k1, 0)):
         v1s[j] = r2[j]
     count = 0
+    trig = V.shape[1] >= 27  # 4n + 3, n = 6
     for i1 in range(max(k1, 0)):
         v1 = v1s[i1]
-        z[0], z[1], shoulder = _shoulder(vec, w1, v1)
+        c1 = math.cos(v1)
+        s1 = math.sin(v1)
+        z[0], z[1], shoulder = _shoulder_cs(vec, w1, c1, s1)
         z[2] = w1[2]
         _inv_apply(K12, z, y)  # W in joint 2's frame before its motion
         k2, f = _planar(K23, x, y, r2, pair)
         flags |= f
         if k2 > 0:
-            _mrz(G0, v1, F)
+            _mrz_cs(G0, c1, s1, F)
             _mm(F, K12, F2)  # joint 2's frame before its motion, in the world: the same for both elbows
         for i2 in range(k2):
             elbow = (pair[i2, 2] * vec[6] >= 0.0) == shoulder
             v2 = pair[i2, 0]
             v3 = pair[i2, 1]
-            _mrz(F2, v2, F)
+            c2 = math.cos(v2)
+            s2 = math.sin(v2)
+            c3 = pair[2 + i2, 0]
+            s3 = pair[2 + i2, 1]
+            _mrz_cs(F2, c2, s2, F)
             _mm(F, K23, H)
-            _mrz(H, v3, F)
+            _mrz_cs(H, c3, s3, F)
             _mm(F, G3, H)  # joint 4's frame before its motion, in the world
             _wrist_target(H, Tt, E, Q)
             k3, f = _wrist(Q, K45, K56, qref[3] + add[3], r2, trip, M, N, Z)
@@ -367,8 +394,23 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
                 c += CODE_WRIST if trip[i3, 3] * vec[9] >= 0.0 else 0
                 c += CODE_BEND if trip[i3, 3] >= 0.0 else 0
                 V[count, 8] = c
+                if trig:
+                    _known(V, count, 9, v1, c1, s1)
+                    _known(V, count, 12, v2, c2, s2)
+                    _known(V, count, 15, v3, c3, s3)
+                    _known(V, count, 18, trip[i3, 0], trip[2 + i3, 0], trip[2 + i3, 1])
+                    _known(V, count, 21, trip[i3, 1], trip[2 + i3, 2], trip[2 + i3, 3])
+                    _known(V, count, 24, math.nan, 0.0, 0.0)
                 count += 1
     return count, flags
+
+
+@njit(cache=True, inline="always")
+def _known(V, i, o, v, c, s):  # pragma: no cover - compiled
+    """V[i, o : o + 3] <- (v, cos v, sin v): a known angle of root i (roots_into's layout)."""
+    V[i, o] = v
+    V[i, o + 1] = c
+    V[i, o + 2] = s
 
 
 @njit(cache=True)
@@ -525,10 +567,14 @@ def solve_all(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out
     return roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out, ws, vs)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out, ws, vs):  # pragma: no cover
     """solve_all into out (MAX_ROOTS, n + 3+) with the workspace ws (WS + k + 1, 4, 4), vs (NV, 16) (module
-    docstring); out's other columns are not written. Nothing is allocated."""
+    docstring). Nothing is allocated. An out of 4n + 3 columns or more also gets each root's known angles: out[i,
+    n + 3 + 3j : n + 6 + 3j] = (v, cos v, sin v), the value of coordinate j's joint variable at which the finder
+    computed its cos and sin, or NaN where it did not (fk_resume's C: an fk at the root's q takes them
+    where its joint value has v's bits, instead of calling cos and sin again); else out's other columns are not
+    written."""
     n = add.shape[0]
     if kind == SPHERICAL:
         count, flags = _spherical(G, vec, add, Tt, qref, out, ws)
@@ -536,6 +582,11 @@ def roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, ou
         count, flags = _parallel(G, idx, vec, add, Tt, out, P, path, BT, ws, vs)
     else:
         count, flags = _cartesian(G, vec, add, Tt, qref, out, P, path, BT, ws, vs)
+    known = out.shape[1] >= 4 * n + 3
+    if known and kind != SPHERICAL:
+        for i in range(count):
+            for j in range(n):
+                out[i, n + 3 + 3 * j] = math.nan
     T = ws[0]
     e = vs[0]
     q = vs[1]
@@ -550,7 +601,8 @@ def roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, ou
         pe = 0.0
         re = 0.0
         if verify:
-            fk_resume(P, path, BT, q, W, qv, T)  # the two wrist solutions of an arm pose share joints 1-3
+            # the two wrist solutions of an arm pose share joints 1-3; the finder's cos and sin are reused
+            fk_resume(P, path, BT, q, W, qv, T, out, i if known else -1, n + 3)
             _log_err(Tt, T, e)
             pe, re, _ = _norms(e, w)
         out[i, n] = pe
@@ -609,3 +661,66 @@ def nearest_inside(rows, L, ref, Q, inside):  # pragma: no cover - compiled
                 ok = False
             Q[i, j] = x
         inside[i] = ok
+
+
+@njit(cache=True)
+def fk_resume(P, path, BT, q, W, qv, T, C, ci, co):  # pragma: no cover - compiled
+    """T (3, 4) <- base · Π A_i(q) along path · tool: _kernels._fk_into's operations in its order (the same bits),
+    from the last frame the previous call on W, qv left valid for q. W (k + 1, 3, 4) holds base, then the frame after
+    each link of the path; qv (k + 1,) holds in qv[0] how many of those links W holds (0 before the first call) and in
+    qv[1 + m] the coordinate link m was evaluated at. Consecutive closed-form roots share their first joints (the
+    two wrist solutions of one arm pose, the 2π representatives of one root), so most calls redo a few links only.
+
+    C[ci, co + 3j : co + 3j + 3] = (v, cos v, sin v): a value of coordinate j's joint variable whose cosine and sine
+    are known already (roots_into's known angles); a revolute link of coordinate j whose joint value has v's bits
+    takes them instead of calling cos and sin (the same bits: both are functions of v alone; a NaN v matches
+    nothing). ci < 0: none known (C is not read). _kernels._motion's work is written out here, not called: with
+    inlined helpers that take T, numba kept reference counts (atomic increments and decrements) in this loop, ~20 a
+    call, and this runs ~12 times a target."""
+    k = path.shape[0]
+    m = 0
+    held = int(qv[0])
+    if held == 0:
+        for r in range(3):
+            for c in range(4):
+                W[0, r, c] = BT[0, r, c]
+    while m < held:
+        if not _same_bits(q[int(P[path[m], 25])], qv[1 + m]):  # -0.0 too: the same bits, or recompute
+            break
+        m += 1
+    for r in range(3):
+        for c in range(4):
+            T[r, c] = W[m, r, c]
+    for mm in range(m, k):
+        i = path[mm]
+        j = int(P[i, 25])
+        _mul_const(T, P, i, 0)
+        v = P[i, 26] * q[j] + P[i, 27]
+        if P[i, 24] > 0.5:
+            for r in range(3):
+                T[r, 3] += v * T[r, 2]
+        else:
+            if ci >= 0 and _same_bits(v, C[ci, co + 3 * j]):
+                cv = C[ci, co + 3 * j + 1]
+                sv = C[ci, co + 3 * j + 2]
+            else:
+                cv = math.cos(v)
+                sv = math.sin(v)
+            for r in range(3):
+                x = T[r, 0]
+                y = T[r, 1]
+                T[r, 0] = cv * x + sv * y
+                T[r, 1] = cv * y - sv * x
+        _mul_const(T, P, i, 12)
+        qv[1 + mm] = q[j]
+        for r in range(3):
+            for c in range(4):
+                W[mm + 1, r, c] = T[r, c]
+    qv[0] = k
+    _mul_full(T, BT[1])
+
+
+@njit(cache=True, inline="always")
+def _same_bits(x, y):  # pragma: no cover - compiled
+    """Whether floats x and y have the same bits: equal, and of the same sign for ±0.0 (NaN is never the same)."""
+    return x == y and math.copysign(1.0, x) == math.copysign(1.0, y)

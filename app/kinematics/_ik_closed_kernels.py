@@ -30,7 +30,6 @@ import numpy as np
 from . import _ik_analytic_kernels as K
 from ._ik_kernels import NI, NS, _finite_target, _log_err, _norms, _solve_core
 from ._jit import njit
-from ._kernels import fk_resume
 
 NF = 2 * (NS + 6) + 10  # F's fixed head: S, S_polish, vec
 NH = 9  # Ix's fixed head: n, kind, m, j, k, idx
@@ -74,9 +73,9 @@ def _unpack(F, Ix):  # pragma: no cover - compiled
 @njit(cache=True)
 def _residual(P, path, BT, Tt, w, q, W, qv, T, e):  # pragma: no cover - compiled
     """(position error [m], rotation error [rad]) of fk(q) towards Tt over the rows of w; T (3, 4), e (6,) scratch,
-    W, qv the frames of the previous call (_kernels.fk_resume: the links q shares with it are not evaluated again,
-    and the result has the same bits as a whole fk)."""
-    fk_resume(P, path, BT, q, W, qv, T)
+    W, qv the frames of the previous call (_ik_analytic_kernels.fk_resume: the links q shares with it are not
+    evaluated again, and the result has the same bits as a whole fk)."""
+    K.fk_resume(P, path, BT, q, W, qv, T, T, -1, 0)  # no known cos and sin
     _log_err(Tt, T, e)
     pe, re, _ = _norms(e, w)
     return pe, re
@@ -134,17 +133,19 @@ def _dup(q, buf, lo, k, rev, wrap):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _order(d, k, order):  # pragma: no cover - compiled
-    """order[:k] <- 0 … k-1 sorted by d (stable: insertion sort, k is small)."""
+def _order(d, lo, col, k, order, o):  # pragma: no cover - compiled
+    """order[o : o + k] <- 0 … k-1 sorted by d[lo + i, col] (stable: insertion sort, k is small). (d, rows and
+    offsets: a slice of d or order would be a view, which numba counts.)"""
     for i in range(k):
-        order[i] = i
+        order[o + i] = i
     for i in range(1, k):
-        v = order[i]
+        v = order[o + i]
+        x = d[lo + v, col]
         j = i - 1
-        while j >= 0 and d[order[j]] > d[v]:
-            order[j + 1] = order[j]
+        while j >= 0 and d[lo + order[o + j], col] > x:
+            order[o + j + 1] = order[o + j]
             j -= 1
-        order[j + 1] = v
+        order[o + j + 1] = v
 
 
 @njit(cache=True)
@@ -191,7 +192,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     verified at tol that no representative brings inside the limits, each once (modulo 2π); flags: the roots'
     K.FLAG_* bits. k_in is -1 / -2 when Tt / ref has a non-finite entry (nothing solved). out must hold
     K.MAX_ROOTS · (the most representatives a root can have) + K.MAX_ROOTS rows (ik_analytic.kernel_pack's rows).
-    Five allocations a call (buf, the workspace ws and vs, iv, d): the root finders and fk write into
+    Four allocations a call (buf, the workspace ws and vs, iv): the root finders and fk write into
     the workspace (_ik_analytic_kernels' module docstring), where they used to allocate ~40 arrays of their own. The
     loops make no views (rows by index, q copied): each view costs numba a reference count (an atomic increment and
     decrement); numba's were ~21% of this kernel's time (docs/benchmarks.md).
@@ -205,7 +206,8 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     w = S[NS : NS + 6]
     nr = out.shape[0]
     cap = nr - K.MAX_ROOTS
-    buf = np.empty((nr + K.MAX_ROOTS, n + 7))  # candidates from 0, roots outside the limits from cap, then the roots
+    # candidates from 0, roots outside the limits from cap, then the roots with their known angles (K.roots_into)
+    buf = np.empty((nr + K.MAX_ROOTS, max(n + 7, 4 * n + 3)))
     rows = buf[nr:]
     ws = np.empty((K.WS + path.shape[0] + 1, 4, 4))
     vs = np.empty((K.NV, 16))
@@ -238,7 +240,7 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
             # share their first joints, and the two wrist solutions of an arm pose their first three. _residual's
             # work written out: a call of it passed ten arrays, each reference counted (an atomic increment and
             # decrement) on every call; fk_resume gets _all's own arrays, which numba does not count again
-            fk_resume(P, path, BT, q, W, qv, T)
+            K.fk_resume(P, path, BT, q, W, qv, T, buf, ri, n + 3)  # with the root finder's cos and sin
             _log_err(Tt, T, e)
             pe, re, _ = _norms(e, w)
             if outside:
@@ -277,16 +279,14 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
             buf[k_in, n + 1] = re
             buf[k_in, n + 2] = buf[ri, n + 2]
             k_in += 1
-    d = np.empty(k_in + k_out)
     for i in range(k_in + k_out):
         r = i if i < k_in else cap + i - k_in
         s = 0.0
         for a in range(n):
             s += (buf[r, a] - ref[a]) ** 2
         buf[r, n + 3] = math.sqrt(s)
-        d[i] = buf[r, n + 3]
-    _order(d[:k_in], k_in, order[:k_in])
-    _order(d[k_in:], k_out, order[k_in:])
+    _order(buf, 0, n + 3, k_in, order, 0)
+    _order(buf, cap, n + 3, k_out, order, k_in)
     for i in range(k_in + k_out):
         r = order[i] if i < k_in else cap + order[i]
         for a in range(n + 7):
@@ -342,16 +342,16 @@ def _nearest(F, Ix, allowed, Tt, q0, warm, out):  # pragma: no cover - compiled
     Q = np.empty((K.MAX_ROOTS, n))
     ok = np.empty(K.MAX_ROOTS, dtype=np.bool_)
     K.nearest_inside(rows, L, qref, Q, ok)
-    d = np.empty(k)
+    d = np.empty((k, 1))
     for i in range(k):
         s = 0.0
         for a in range(n):
             s += (Q[i, a] - qref[a]) ** 2
-        d[i] = math.sqrt(s) if (ok[i] and (allowed >> int(rows[i, n + 2])) & 1 == 1) else np.inf
+        d[i, 0] = math.sqrt(s) if (ok[i] and (allowed >> int(rows[i, n + 2])) & 1 == 1) else np.inf
     order = np.empty(k, dtype=np.int64)
-    _order(d, k, order)
+    _order(d, 0, 0, k, order, 0)
     for i in order:
-        if d[i] == np.inf:
+        if d[i, 0] == np.inf:
             break
         pe, re = _residual(P, path, BT, Tt, w, Q[i], W, qv, T, e)
         if pe <= tol and re <= tol:

@@ -76,40 +76,6 @@ def _fk_into(P, path, BT, q, T):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def fk_resume(P, path, BT, q, W, qv, T):  # pragma: no cover - compiled
-    """T (3, 4) <- base · Π A_i(q) along path · tool: _fk_into's operations in its order (the same bits), from the
-    last frame the previous call on W, qv left valid for q. W (k + 1, 3, 4) holds base, then the frame after each
-    link of the path; qv (k + 1,) holds in qv[0] how many of those links W holds (0 before the first call) and in
-    qv[1 + m] the coordinate link m was evaluated at. Consecutive closed-form roots share their first joints (the
-    two wrist solutions of one arm pose, the 2π representatives of one root), so most calls redo a few links only."""
-    k = path.shape[0]
-    m = 0
-    held = int(qv[0])
-    if held == 0:
-        for r in range(3):
-            for c in range(4):
-                W[0, r, c] = BT[0, r, c]
-    while m < held:
-        x = q[int(P[path[m], 25])]
-        y = qv[1 + m]
-        if x != y or math.copysign(1.0, x) != math.copysign(1.0, y):  # -0.0 too: the same bits, or recompute
-            break
-        m += 1
-    for r in range(3):
-        for c in range(4):
-            T[r, c] = W[m, r, c]
-    for mm in range(m, k):
-        i = path[mm]
-        link_step(T, P, i, q)
-        qv[1 + mm] = q[int(P[i, 25])]
-        for r in range(3):
-            for c in range(4):
-                W[mm + 1, r, c] = T[r, c]
-    qv[0] = k
-    _mul_full(T, BT[1])
-
-
-@njit(cache=True)
 def fk_pose(F, q, out):  # pragma: no cover - compiled
     """out (4, 4) <- base · Π A_i(q) along the path · tool, the chain packed in F (compiled.CompiledChain.tip)."""
     k = int(F[0])
