@@ -6,8 +6,7 @@ Everything a solve needs runs inside one compiled call, so an iteration costs we
 Per coordinate limits `L` (n, 4):
     L[j, 0], L[j, 1]   lo, hi [rad | m] (inclusive; ±inf for a continuous joint)
     L[j, 2]            mode: 0 clamp into [lo, hi], 1 wrap by 2π into [lo, hi] (a revolute joint whose range covers a
-                       full turn), 2 free (continuous, no limits), 3 free for this attempt, its limits still [lo, hi]
-                       (a free attempt's limits, _free_limits)
+                       full turn), 2 free (continuous, no limits)
     L[j, 3]            1.0 for a revolute coordinate (the only ones a 2π representative is chosen for)
 Solve parameters `S` (NS + 6 + NT + K·(n + 12),): S[0:NS] = tol, max_iter, restarts, seed, then the six mask
 weights, then the start table: K, cold (1.0: the first attempt starts from the table entry whose pose is nearest the
@@ -60,7 +59,7 @@ _STALL_FAR = 1e-8
 # A solve whose best attempt failed with a cost below _NEAR (errors below ~1e-5 m | rad) continues from that point
 # without the stall rule once more (_solve_core).
 _NEAR = 1e-10
-# A free attempt (_free_limits) whose cost fell below _OUT_COST (errors of ~3 cm | 0.03 rad) with a coordinate
+# A free attempt (_frees_limits) whose cost fell below _OUT_COST (errors of ~3 cm | 0.03 rad) with a coordinate
 # _OUT_MARGIN [rad] outside its limits, no turn by 2π bringing it inside (_outside), is converging to a solution the
 # limits exclude: it is given up there (replayed 2026-12-18, 3,000 targets, seed 1, LM-iteration p99 / mean: Puma 560
 # 83 / 13.7 -> 68 / 13.0, the toolbox's IRB140 176 -> 159, Orion5 123 -> 115; 4 of 1,216 free attempts that would
@@ -161,13 +160,14 @@ def _toward(x, lo, hi):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _project(q, L):  # pragma: no cover - compiled
-    """q (n,) <- q moved into its limits: clamped, wrapped by 2π (mode 1) or left alone (mode 2)."""
+def _project(q, L, free):  # pragma: no cover - compiled
+    """q (n,) <- q moved into its limits: clamped, wrapped by 2π (mode 1) or left alone (mode 2, and with free a
+    clamped revolute coordinate: a free attempt's, _frees_limits)."""
     for j in range(q.shape[0]):
         mode = L[j, 2]
         lo = L[j, 0]
         hi = L[j, 1]
-        if mode >= 2.0:
+        if mode == 2.0 or (free and mode == 0.0 and L[j, 3] == 1.0):
             continue
         if mode == 1.0:
             q[j] = _toward(q[j], lo, hi)  # the range covers a full turn: this representative lies inside it
@@ -255,13 +255,14 @@ def _normal_eq(J, e, w, A, g, WJ, n):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, n):  # pragma: no cover - compiled
+def _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, n):  # pragma: no cover - compiled
     """dq (n,) <- the damped step (JᵀWJ + λI) dq = JᵀWe, λ = mu · scale, under the active set of limits; A, g and
     scale = mean(diag JᵀWJ) (returned) formed again only when the point moved since, else the given scale is used
     (after a rejected step _attempt passes that step's length-cap ratio: see there).
 
     Active set: a coordinate at a limit whose step points outwards is held, and the step solved again, so limits act
-    during the iteration instead of truncating a step computed without them. n as in _factor."""
+    during the iteration instead of truncating a step computed without them (free: clamped revolute coordinates
+    are not, a free attempt's, _frees_limits). n as in _factor."""
     if moved:
         scale = _normal_eq(J, e, w, A, g, WJ, n)
         if not scale > 0.0:
@@ -274,7 +275,7 @@ def _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, n):  # p
         _backsolve(M, inv, g, fixed, dq, n)
         changed = False
         for j in range(n):
-            if not fixed[j] and L[j, 2] == 0.0:
+            if not fixed[j] and L[j, 2] == 0.0 and not (free and L[j, 3] == 1.0):
                 if (q[j] <= L[j, 0] and dq[j] < 0.0) or (q[j] >= L[j, 1] and dq[j] > 0.0):
                     fixed[j] = True
                     changed = True
@@ -336,12 +337,12 @@ def _pose(C, P, path, q, T, axes, orig):  # pragma: no cover - compiled
 
 @njit(cache=True, inline="always")
 def _outside(q, L):  # pragma: no cover - compiled
-    """How far q (n,) lies outside the limits of its mode-3 coordinates (a free attempt's, _free_limits) [rad]: the
-    largest over them of the distance from q_j, or from q_j turned by 2π towards the range, to the nearest limit; 0
-    when every such coordinate has a turn inside its limits."""
+    """How far q (n,) lies outside the limits of its clamped revolute coordinates (those a free attempt frees,
+    _frees_limits) [rad]: the largest over them of the distance from q_j, or from q_j turned by 2π towards the range,
+    to the nearest limit; 0 when every such coordinate has a turn inside its limits."""
     far = 0.0
     for j in range(q.shape[0]):
-        if L[j, 2] != 3.0:
+        if L[j, 2] != 0.0 or L[j, 3] != 1.0:
             continue
         lo = L[j, 0]
         hi = L[j, 1]
@@ -354,9 +355,10 @@ def _outside(q, L):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, stall):  # pragma: no cover
+def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, stall, free):  # pragma: no cover
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping,
-    far the cost above which the short stall window applies (np.inf: never), stall False: no stall rule at all.
+    far the cost above which the short stall window applies (np.inf: never), stall False: no stall rule at all,
+    free True: a free attempt (_frees_limits), the clamped revolute coordinates unbounded.
 
     Scratch, allocated once per target: Wv (7, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
     _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
@@ -388,19 +390,15 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
     ring[0] = cost
     moved = True  # the point moved since JᵀWJ and JᵀWe were formed (after a rejected step they still hold)
     scale = 1.0
-    free = False  # a free attempt (_free_limits): some coordinate's limits are kept for _outside only
-    for j in range(n):
-        if L[j, 2] == 3.0:
-            free = True
     while it < max_iter:
         it += 1
         # the linear algebra with n a constant for the common sizes: its loops unroll (see _factor)
         if n == 6:
-            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, 6)
+            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, 6)
         elif n == 7:
-            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, 7)
+            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, 7)
         else:
-            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, mu, scale, moved, n)
+            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, n)
         moved = False
         # Far from the solution a Gauss–Newton step can swing a joint by radians into another basin of the error;
         # capping the largest joint step keeps the attempt near its start (fewer stalls at limits, measured).
@@ -414,7 +412,7 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
         # and the mean diagonal there lost a Panda target of 10,000 and moved the iteration p99 both ways
         # (2026-12-18: Stanford 53 / 54 -> 53 / 53, Panda 110 / 114 -> 105 / 113, Puma 110 / 116 -> 113 / 118).
         scale = cap
-        _project(qn, L)
+        _project(qn, L, free)
         _pose(C, P, path, qn, T, axes, orig)
         _log_err(Tt, T, en)
         pe_n, re_n, cost_n = _norms(en, w)
@@ -533,9 +531,10 @@ def _next_entry(order, starts, L):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _free_limits(L, w):  # pragma: no cover - compiled
-    """The limits of a free attempt: L (n, 4) with every clamped revolute coordinate made free (mode 3), or an empty
-    (0, 4) array where there are none or the arm is redundant for the mask (more coordinates than rows w keeps).
+def _frees_limits(L, w):  # pragma: no cover - compiled
+    """Whether free attempts apply to the limits L (n, 4) and mask w (6,): attempts with every clamped revolute
+    coordinate unbounded (_attempt's free), their solutions turned into the limits (_turn_inside). Not where no
+    coordinate is a clamped revolute one, nor on an arm redundant for the mask (more coordinates than rows w keeps).
 
     A non-redundant arm has isolated solutions; free of its limits, an attempt converges to one of them far more
     often than an attempt held at the limits does, and the solution, turned by 2π (_turn_inside), is often inside
@@ -554,18 +553,12 @@ def _free_limits(L, w):  # pragma: no cover - compiled
     for j in range(n):
         if L[j, 2] == 0.0 and L[j, 3] == 1.0:
             some = True
-    if n > rows or not some:
-        return np.empty((0, 4))
-    Lf = L.copy()
-    for j in range(n):
-        if L[j, 2] == 0.0 and L[j, 3] == 1.0:
-            Lf[j, 2] = 3.0
-    return Lf
+    return some and n <= rows
 
 
 @njit(cache=True, inline="always")
 def _frees(attempt, first, restarts):  # pragma: no cover - compiled
-    """Whether an attempt runs free of the limits (where _free_limits allows): a cold solve's first attempt (when
+    """Whether an attempt runs free of the limits (where _frees_limits allows): a cold solve's first attempt (when
     restarts may follow), the table's restarts, and every second random restart after them. A warm solve's first
     attempt (from q0: a jog, a path sample) and the other random restarts keep the limits: held at them an attempt
     ends at the nearest pose inside them, which a solve without restarts reports. Replayed 2026-12-18 (2,000 targets,
@@ -650,8 +643,8 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     else:
         for j in range(n):
             q[j] = q_start[j]
-    _project(q, L)
-    Lf = _free_limits(L, w) if restarts > 0 else np.empty((0, 4))  # none for a polish (no restarts)
+    _project(q, L, False)
+    frees = restarts > 0 and _frees_limits(L, w)  # none for a polish (no restarts)
     best_cost = np.inf
     total = 0
     used = 0
@@ -665,7 +658,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                 if attempt == 1:
                     for j in range(n):  # attempt 0's start again: the table entry, or q_start inside the limits
                         q[j] = starts[first, j] if first >= 0 else q_start[j]
-                    _project(q, L)
+                    _project(q, L, False)
                     order = _rank_table(Tt, w, starts, poses, L, q, first, Wv[3, :6])
                 k = _next_entry(order, starts, L)
                 for j in range(n):
@@ -679,13 +672,12 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                     q[j] = lo + (hi - lo) * _rand(state)
         mu0 = _MU0_WARM if attempt == 0 and first < 0 else _MU0
         far = _STALL_FAR if first >= 0 and 1 <= attempt <= _TABLE_FIRST else np.inf  # a cold solve's table restarts
-        if Lf.shape[0] == 0 or not _frees(attempt, first, restarts):
-            iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, True)
-        else:
-            iters, ok = _attempt(P, path, Lf, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, True)
+        free = frees and _frees(attempt, first, restarts)
+        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, True, free)
+        if free:
             if not _turn_inside(q, L):  # a solution (or end point) outside the limits: q moved into them, its cost
                 ok = False
-                _project(q, L)
+                _project(q, L, False)
                 _pose(Wm[3], P, path, q, Wm[0], Wm[4], Wm[5])
                 _log_err(Tt, Wm[0], Wv[3, :6])
                 res[0], res[1], res[2] = _norms(Wv[3, :6], w)
@@ -702,7 +694,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
         # seed 1: the FANUC's two failures had ended 6e-8 and 1e-6 m away).
         for j in range(n):
             q[j] = best[j]
-        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, _MU0_WARM, np.inf, False)
+        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, _MU0_WARM, np.inf, False, False)
         total += iters
         if ok or res[2] < best_cost:
             best_cost = res[2]

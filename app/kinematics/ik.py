@@ -10,7 +10,7 @@ at a limit whose step points outwards is held and the step solved again, every s
 On an arm that is not redundant for the mask (no more coordinates than kept rows: isolated solutions), a cold solve's
 first attempt, the table's restarts and every second random restart run free of the clamped revolute joints' limits,
 and a solution they reach counts when turning its joints by multiples of 2π puts it inside the limits: an attempt held
-at the limits stalls at them on a target whose solution lies near several (_ik_kernels._free_limits).
+at the limits stalls at them on a target whose solution lies near several (_ik_kernels._frees_limits).
 A cold solve starts from the entry of a fixed per-robot table of starts (home and 31 configurations drawn once from the
 middle 70% of each limited joint's range and from a whole turn of a joint that turns fully, _start_table) whose pose
 is nearest the target; a start that stalls is followed
