@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-import functools
 import math
 import os
 import re
@@ -26,6 +25,7 @@ from app.kinematics.shapes import CollisionShape, MeshData, ShapeKind
 from . import expr
 from .collision import BASE_NAME, BODY_SHAPES, read_allowed, read_shape_of
 from .errors import Collector, RobotFileError
+from .filestate import kept_per_file_state
 from .loader import ROBOT_KEYS, check_limits, load_robot, robot_from_node
 from .nodes import V, compile_quantity, compose, is_scene, read_color, read_text, read_transform, read_units
 
@@ -523,22 +523,13 @@ _OWN_KEYS = frozenset(k.lower() for k in (*ROBOT_KEYS, *SCENE_KEYS))
 _LISTED_UNREAD = 1 << 20  # [bytes] a YAML file larger than this is listed without being read
 
 
-def may_be_pendant_yaml(path: str | os.PathLike[str]) -> bool:
+@kept_per_file_state
+def may_be_pendant_yaml(path: str, size: int) -> bool:
     """Whether a .yaml file in a served folder may be a Pendant robot or scene file (the picker lists it): a mapping
     with `joints` or `robots`, or two other of their top-level keys (any case), or a file that does not read as YAML,
     is empty, or is large (listed, so that its error is shown). Any other mapping, or a list, is another program's
     file: a ROS package's joint_limits.yaml, inertial.yaml or rosdoc.yaml, a CI workflow (whose `name` is one of
-    ours). Read again only when the file changed: the server's watcher lists its folders four times a second."""
-    try:
-        st = os.stat(path)
-    except OSError:
-        return True
-    return _may_be_pendant_yaml(os.fspath(path), st.st_mtime_ns, st.st_size)
-
-
-@functools.lru_cache(maxsize=4096)
-def _may_be_pendant_yaml(path: str, mtime_ns: int, size: int) -> bool:
-    """may_be_pendant_yaml for the file as it is at (mtime_ns, size)."""
+    ours). Called with the path alone; read again only when the file changed (filestate)."""
     if size > _LISTED_UNREAD:
         return True
     try:

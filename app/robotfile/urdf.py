@@ -140,6 +140,7 @@ class _UModel:
     joints: tuple[_UJoint, ...]
     path: Path
     warnings: tuple[RobotFileError, ...] = ()
+    expanded: bool = False  # read from a .xacro (_Parser.expanded)
 
 
 class _Parser:
@@ -300,7 +301,7 @@ class _Parser:
                 self.materials[str(mat.get("name"))] = (r, g, b, a)
         links = tuple(self.link(el) for el in root.findall("link"))
         joints = tuple(self.joint(el) for el in root.findall("joint"))
-        return _UModel(str(name), links, joints, self.path, tuple(self.warnings))
+        return _UModel(str(name), links, joints, self.path, tuple(self.warnings), self.expanded)
 
 
 def _tag(tag: str, name: str) -> str:
@@ -331,6 +332,7 @@ class _Tree:
     origins: tuple[Array, ...]  # folded origin per movable joint
     link_frame: dict[str, tuple[int, Array]]  # link -> (Pendant joint index or -1, T_frame_link)
     depth: dict[str, int]  # link -> movable joints from the root
+    hops: dict[str, int]  # link -> joints from the root, fixed ones too
 
 
 def _build_tree(model: _UModel) -> _Tree:
@@ -358,14 +360,14 @@ def _build_tree(model: _UModel) -> _Tree:
             raise _error("urdf_two_parents", where, j.line, key, link=j.child, other=other)
         child_of[j.child] = k
     if not model.links:
-        macros = where.suffix.lower() == XACRO_SUFFIX
-        raise _error("urdf_xacro_macros" if macros else "urdf_no_links", where, None, "<robot>")
+        raise _error("urdf_xacro_macros" if model.expanded else "urdf_no_links", where, None, "<robot>")
     roots = [lk.name for lk in model.links if lk.name not in child_of]
     if len(roots) != 1:
         raise _error("urdf_many_roots" if roots else "urdf_no_root", where, None, "<robot>", roots=roots)
 
     link_frame: dict[str, tuple[int, Array]] = {roots[0]: (-1, np.eye(4))}
     depth = {roots[0]: 0}
+    hops = {roots[0]: 0}
     order: list[int] = []
     parents: list[int] = []
     origins: list[Array] = []
@@ -381,6 +383,7 @@ def _build_tree(model: _UModel) -> _Tree:
         pending.remove(k)
         j = model.joints[k]
         frame, T = link_frame[j.parent]
+        hops[j.child] = hops[j.parent] + 1
         if j.type == "fixed":
             link_frame[j.child] = (frame, T @ j.origin)
             depth[j.child] = depth[j.parent]
@@ -390,7 +393,7 @@ def _build_tree(model: _UModel) -> _Tree:
             origins.append(T @ j.origin)
             link_frame[j.child] = (len(order) - 1, np.eye(4))
             depth[j.child] = depth[j.parent] + 1
-    return _Tree(model, tuple(order), tuple(parents), tuple(origins), link_frame, depth)
+    return _Tree(model, tuple(order), tuple(parents), tuple(origins), link_frame, depth, hops)
 
 
 def _sidecar(path: Path) -> dict[str, Any]:
@@ -432,15 +435,7 @@ def _candidates(tree: _Tree) -> list[str]:
     # panda_link7_sc that only turns link 7's frame for self-collision), then the one more joints down the tree (UR's
     # ROS 2 tool0, after flange, before ft_frame, both at wrist 3's origin), then file order
     reach = {n: round(float(np.linalg.norm(tree.link_frame[n][1][:3, 3])), 9) for n in leaves}
-    parent = {j.child: j.parent for j in tree.model.joints}
-
-    def hops(link: str) -> int:
-        k = 0
-        while link in parent:
-            link, k = parent[link], k + 1
-        return k
-
-    return sorted(leaves, key=lambda n: (-tree.depth[n], -reach[n], -hops(n), file_order[n]))
+    return sorted(leaves, key=lambda n: (-tree.depth[n], -reach[n], -tree.hops[n], file_order[n]))
 
 
 def _read(path: str | Path) -> tuple[Path, _Tree, str | None]:

@@ -13,7 +13,6 @@ one at a time; each is cached by the modification times of every file it read (~
 
 from __future__ import annotations
 
-import functools
 import os
 import threading
 import xml.dom.minidom
@@ -22,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import RobotFileError, register
+from .filestate import kept_per_file_state
 from .packages import ENV, PackageFinder
 
 SUFFIX = ".xacro"
@@ -132,22 +132,13 @@ def _cause(e: BaseException, kind: type[Any]) -> Any:
     return None
 
 
-def defines_a_robot(path: str | os.PathLike[str]) -> bool:
+@kept_per_file_state
+def defines_a_robot(path: str, size: int) -> bool:
     """Whether a xacro file does something at its top level besides defining macros and properties, declaring
     arguments and including files: a robot (ur5.xacro calls the arm's macro), not one of the macro files it includes
-    (ur_macro.xacro), which expand to an empty <robot>. Read, not expanded, and read again only when the file
-    changed: the server's watcher lists its folders four times a second (46 xacro files of ROS-Industrial's fanuc
-    and universal_robot repositories take 55 ms to read, 2026-12-18)."""
-    try:
-        st = os.stat(path)
-    except OSError:
-        return True  # listed, so that its error is shown
-    return _defines_a_robot(os.fspath(path), st.st_mtime_ns, st.st_size)
-
-
-@functools.lru_cache(maxsize=4096)
-def _defines_a_robot(path: str, mtime_ns: int, size: int) -> bool:
-    """defines_a_robot for the file as it is at (mtime_ns, size)."""
+    (ur_macro.xacro), which expand to an empty <robot>. Read, not expanded; called with the path alone, and read again
+    only when the file changed (filestate: 46 xacro files of ROS-Industrial's fanuc and universal_robot repositories
+    take 55 ms to read, 2026-12-18)."""
     try:
         with open(path, "rb") as f:
             root = xml.dom.minidom.parse(f).documentElement
