@@ -14,6 +14,11 @@ The constants are the ones ik_geometry.Geometry holds (T = C_0 · M_1(v_1) · C_
 Every root comes from one equation A·cos θ + B·sin θ = C (_roots): two roots, a double root (clamped when |C| exceeds
 √(A² + B²) by less than _CLAMP, a pose on the boundary), or none: then FLAG_BEYOND is set when the excess is beyond
 _PROOF, which proves the target unreachable (the geometry's constants are exact), else FLAG_NEAR.
+The finders call no cos or sin: a root's cos and sin come from its equation's terms (_roots), an angle that is the
+difference of two azimuths gets them from the two directions (_diff_cs), and the classic wrist's second root is its
+first turned by half turns (_wrist); they are cos and sin of the root to a few units in the last place, and the fk
+checks take them (roots_into, fk_resume). On the Puma that left 33 -> 25 atan2 and ~26 -> 0 sincos a target in the
+finders, and ~8 sincos fewer in the checks (docs/benchmarks.md, 2026-12-18, session 9).
 
 The root finders _spherical, _parallel, _cartesian are compiled functions of their own (`@njit(cache=True)`), not
 `inline="always"`: numba's IR inlining of these larger helpers into solve_all cost more than it saved. Measured with
@@ -63,29 +68,48 @@ FLAG_ELBOW = 16  # a double root of the elbow (the arm stretched or folded)
 _CLAMP = 1e-9  # relative excess of |C| treated as a double root
 _PROOF = 1e-7  # relative excess of |C| that proves no root
 _TINY = 1e-12
+_ORTHO = 1e-14  # _wrist's flip: axes orthogonal / along each other to this (0.0 on the classic wrists in robots/)
 
 
 @njit(cache=True, inline="always")
-def _roots(A, B, C, r):  # pragma: no cover - compiled
-    """Roots θ of A·cos θ + B·sin θ = C into r (2,): returns (count, flags); count -1 when A = B = 0 = C (any θ)."""
+def _roots(A, B, C):  # pragma: no cover - compiled
+    """Roots θ of A·cos θ + B·sin θ = C with their cos and sin: (count, flags, θ0, θ1, cos θ0, sin θ0, cos θ1,
+    sin θ1); count -1 when A = B = 0 = C (any θ), unused entries 0. θ = φ ± a with φ = atan2(B, A), a = acos(C/R)
+    (R = √(A² + B²)), and the cos and sin come from the equation's terms, not from θ: cos φ = A/R, sin φ = B/R,
+    cos a = C/R, sin a = √((1 − C/R)(1 + C/R)) (that product, not 1 − (C/R)², keeps sin a accurate near a double
+    root), so cos θ = cos φ cos a ∓ sin φ sin a and so on. They are cos θ and sin θ to a few units in the last place
+    (θ itself is rounded once more), which is all the fk checks that take them need (roots_into)."""
     R = math.sqrt(A * A + B * B)
     scale = max(R, abs(C), 1.0)
     if R <= _TINY * scale:
         if abs(C) <= _CLAMP * scale:
-            return -1, 0
-        return 0, FLAG_BEYOND if abs(C) > _PROOF * scale else FLAG_NEAR
+            return -1, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        return 0, FLAG_BEYOND if abs(C) > _PROOF * scale else FLAG_NEAR, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     c = C / R
     phi = math.atan2(B, A)
+    cp = A / R
+    sp = B / R
     if abs(c) > 1.0:
         excess = (abs(c) - 1.0) * R / scale
         if excess > _CLAMP:
-            return 0, FLAG_BEYOND if excess > _PROOF else FLAG_NEAR
-        r[0] = phi if c > 0 else phi + math.pi
-        return 1, FLAG_ELBOW
+            return 0, FLAG_BEYOND if excess > _PROOF else FLAG_NEAR, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        if c > 0:
+            return 1, FLAG_ELBOW, phi, 0.0, cp, sp, 0.0, 0.0
+        return 1, FLAG_ELBOW, phi + math.pi, 0.0, -cp, -sp, 0.0, 0.0
     a = math.acos(c)
-    r[0] = phi + a
-    r[1] = phi - a
-    return 2, 0
+    sa = math.sqrt((1.0 - c) * (1.0 + c))
+    return 2, 0, phi + a, phi - a, cp * c - sp * sa, sp * c + cp * sa, cp * c + sp * sa, sp * c - cp * sa
+
+
+@njit(cache=True, inline="always")
+def _diff_cs(y0, y1, ry, g0, g1, v):  # pragma: no cover - compiled
+    """(cos v, sin v) of v = atan2(y1, y0) − atan2(g1, g0), ry = |(y0, y1)|: from the two directions (products and a
+    division: cos v = (y · g)/(|y| |g|), sin v = (y × g)/(|y| |g|)), to a few units in the last place; cos and sin of
+    v itself where a direction is too short to have one."""
+    d = ry * math.sqrt(g0 * g0 + g1 * g1)
+    if not d > 1e-200:
+        return math.cos(v), math.sin(v)
+    return (y0 * g0 + y1 * g1) / d, (y1 * g0 - y0 * g1) / d
 
 
 @njit(cache=True)
@@ -103,14 +127,8 @@ def _wrap(v):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _mrz(A, v, out):  # pragma: no cover - compiled
-    """out (4, 4) <- A · Rz(v)."""
-    _mrz_cs(A, math.cos(v), math.sin(v), out)
-
-
-@njit(cache=True, inline="always")
 def _mrz_cs(A, c, s, out):  # pragma: no cover - compiled
-    """out (4, 4) <- A · Rz(v) for c = cos v, s = sin v (a caller that has them: the same bits, a sincos less)."""
+    """out (4, 4) <- A · Rz(v) for c = cos v, s = sin v."""
     for r in range(4):
         x = A[r, 0]
         y = A[r, 1]
@@ -158,27 +176,29 @@ def _plane(Kc, x):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _planar(Kc, x, y, r2, out):  # pragma: no cover - compiled
+def _planar(Kc, x, y, out):  # pragma: no cover - compiled
     """The planar 2R Rz(v_a) · Kc · Rz(v_b) · x = y in the xy plane (Kc maps z to ±z): rows (v_a, v_b, cross) into
-    out (4, 3+), cross = (link 1 × link 2) · z, the elbow's side, and (cos v_b, sin v_b) into out[2 + row, 0:2];
-    returns (count, flags). x, y (3,) points; only their xy parts enter."""
+    out (4, 4), cross = (link 1 × link 2) · z, the elbow's side, and (cos v_b, sin v_b, cos v_a, sin v_a) into
+    out[2 + row] (_roots', _diff_cs'); returns (count, flags). x, y (3,) points; only their xy parts enter."""
     p0, p1, u10, u11, u20, u21 = _plane(Kc, x)
     A = 2.0 * (p0 * u10 + p1 * u11)
     B = 2.0 * (p0 * u20 + p1 * u21)
     C = y[0] * y[0] + y[1] * y[1] - p0 * p0 - p1 * p1 - x[0] * x[0] - x[1] * x[1]
-    k, flags = _roots(A, B, C, r2)
+    k, flags, t0, t1, c0, s0, c1, s1 = _roots(A, B, C)
     if k <= 0:
         return 0, flags  # k = -1 needs zero-length links, which detection rules out
     ay = math.atan2(y[1], y[0])
+    ry = math.sqrt(y[0] * y[0] + y[1] * y[1])
     for j in range(k):
-        c = math.cos(r2[j])
-        s = math.sin(r2[j])
+        v_b, c, s = (t0, c0, s0) if j == 0 else (t1, c1, s1)
         g0, g1, cross = _elbow_cs(Kc, x, c, s)
-        out[j, 0] = ay - math.atan2(g1, g0)
-        out[j, 1] = r2[j]
+        v_a = ay - math.atan2(g1, g0)
+        out[j, 0] = v_a
+        out[j, 1] = v_b
         out[j, 2] = cross
         out[2 + j, 0] = c
         out[2 + j, 1] = s
+        out[2 + j, 2], out[2 + j, 3] = _diff_cs(y[0], y[1], ry, g0, g1, v_a)
     return k, flags
 
 
@@ -199,55 +219,81 @@ def _elbow_cs(Kc, x, c, s):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _wrist(Q, K45, K56, v4_ref, r2, out, M, N, Z):  # pragma: no cover - compiled
+def _wrist(Q, K45, K56, v4_ref, out, M, N, cs6):  # pragma: no cover - compiled
     """Rz(v4) · K45 · Rz(v5) · K56 · Rz(v6) = Q (rotations; Q (3+, 3+)): rows (v4, v5, v6, bend) into out (4, 4),
-    bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend, and (cos v4, sin v4, cos v5, sin v5) into
-    out[2 + row]; returns (count, flags). M, N, Z (4, 4) scratch. Paden–Kahan
-    subproblem 2 for axis 6's direction, then v6 (Murray, Li & Sastry, A Mathematical Introduction to Robotic
-    Manipulation, 1994, sec. 3.3)."""
+    bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend, (cos v4, sin v4, cos v5, sin v5) into
+    out[2 + row] and (cos v6, sin v6) into cs6[row, 0:2] (each to a few units in the last place, without a cos or
+    sin: _roots, _diff_cs, and v6's atan2 arguments over their length); returns (count, flags). M, N (4, 4)
+    scratch. Paden–Kahan subproblem 2 for axis 6's direction, then v6 (Murray, Li & Sastry, A Mathematical
+    Introduction to Robotic Manipulation, 1994, sec. 3.3).
+
+    The classic wrist (axis 5 ⊥ axis 4, axis 6 along axis 4 at v5 = 0, both to _ORTHO): its second root is the
+    first one flipped, (v4 ± π, v5', v6 ± π) with v5' = −v5 (mod 2π): Rz(π) · K45 · Rz(−v5) · K56 · Rz(π) =
+    K45 · Rz(v5) · K56 there (a half turn about axis 4 is one about axis 6 at v5 = 0, and it turns Rz(v5) to Rz(−v5)),
+    and _roots' φ is 0 or π (A = ±1, B = 0), so v5' is its second root. Its v4, v6 and their cos and sin are the
+    first root's, turned by π (no atan2); not at a wrist singularity (|g_xy| <= 1e-9), where v4 is taken from v4_ref."""
     u0, u1, u2, m0, m1, m2, um = _axes(K45, K56)
     x2 = u0 * m1 - u1 * m0  # (u × m) · z; its x and y enter h (_bend)
     g0 = Q[0, 2]
     g1 = Q[1, 2]
     g2 = Q[2, 2]
-    k, flags = _roots(m2 - um * u2, x2, g2 - um * u2, r2)
+    k, flags, t0, t1, c0, s0, c1, s1 = _roots(m2 - um * u2, x2, g2 - um * u2)
     if k <= 0:
         return 0, flags
     gxy = math.sqrt(g0 * g0 + g1 * g1)
     ag = math.atan2(g1, g0) if gxy > 1e-12 else 0.0  # axis 6's azimuth in the target: the same for both roots
-    for a in range(4):
-        for b in range(4):
-            Z[a, b] = 1.0 if a == b and a < 3 else 0.0
+    flip = gxy > 1e-9 and abs(u2) <= _ORTHO and abs(m0) <= _ORTHO and abs(m1) <= _ORTHO
     for j in range(k):
-        v5 = r2[j]
-        c5 = math.cos(v5)
-        s5 = math.sin(v5)
+        v5, c5, s5 = (t0, c0, s0) if j == 0 else (t1, c1, s1)
         h0, h1, bend = _bend_cs(K45, K56, c5, s5)
+        out[j, 1] = v5
+        out[j, 3] = bend
+        out[2 + j, 2] = c5
+        out[2 + j, 3] = s5
+        if j == 1 and flip:
+            out[1, 0] = _half_turn(out[0, 0])
+            out[1, 2] = _half_turn(out[0, 2])
+            out[3, 0] = -out[2, 0]
+            out[3, 1] = -out[2, 1]
+            cs6[1, 0] = -cs6[0, 0]
+            cs6[1, 1] = -cs6[0, 1]
+            continue
         if gxy <= 1e-12:
             v4 = v4_ref
+            c4 = math.cos(v4)
+            s4 = math.sin(v4)
             flags |= FLAG_WRIST
         else:
             v4 = ag - math.atan2(h1, h0)
+            c4, s4 = _diff_cs(g0, g1, gxy, h0, h1, v4)
             if gxy <= 1e-9:
                 flags |= FLAG_WRIST
         # N = (Rz(v4) · K45 · Rz(v5) · K56)ᵀ · Q: a rotation about z by v6
-        c4 = math.cos(v4)
-        s4 = math.sin(v4)
-        _mrz_cs(Z, c4, s4, M)
+        for a in range(3):
+            for b in range(4):
+                M[a, b] = 1.0 if a == b else 0.0
+        M[0, 0] = c4
+        M[0, 1] = -s4
+        M[1, 0] = s4
+        M[1, 1] = c4
         _mm(M, K45, N)
         _mrz_cs(N, c5, s5, M)
         _mm(M, K56, N)
         n00 = N[0, 0] * Q[0, 0] + N[1, 0] * Q[1, 0] + N[2, 0] * Q[2, 0]
         n10 = N[0, 1] * Q[0, 0] + N[1, 1] * Q[1, 0] + N[2, 1] * Q[2, 0]
+        v6 = math.atan2(n10, n00)
         out[j, 0] = v4
-        out[j, 1] = v5
-        out[j, 2] = math.atan2(n10, n00)
-        out[j, 3] = bend
+        out[j, 2] = v6
         out[2 + j, 0] = c4
         out[2 + j, 1] = s4
-        out[2 + j, 2] = c5
-        out[2 + j, 3] = s5
+        cs6[j, 0], cs6[j, 1] = _diff_cs(n00, n10, math.sqrt(n00 * n00 + n10 * n10), 1.0, 0.0, v6)  # (n00, n10)/|n|
     return k, flags
+
+
+@njit(cache=True, inline="always")
+def _half_turn(v):  # pragma: no cover - compiled
+    """v ± π [rad], the one in (-π, π] for a v in (-2π, 2π)."""
+    return v - math.pi if v > 0.0 else v + math.pi
 
 
 @njit(cache=True, inline="always")
@@ -326,14 +372,14 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     """All (v1 … v6) of a spherical-wrist arm into V[:, 0:6] (MAX_ROOTS, 9+) and their configurations into V[:, 8]
     (CODE_*: see ik_geometry.Config for the signs); returns (count, flags). vec[6] = σ, vec[7:9] the front direction
     (xy in joint 1's moving frame). ws: the workspace (module docstring). A V of 27 columns or more also gets each
-    root's known angles in V[:, 9:27] (roots_into's layout): v1 … v5 with their cos and sin (each computed once, for
-    the root and for fk), and v6 as NaN (v6 comes from an atan2: its cos and sin are not known)."""
+    root's known angles in V[:, 9:27] (roots_into's layout): v1 … v6 with their cos and sin, which the finder has
+    without calling cos or sin (_roots, _diff_cs, _wrist), for the root and for fk."""
     flags = 0
     E = G[6]
-    w1, x, r2, v1s = ws[0, 0], ws[0, 1], ws[0, 2], ws[0, 3]  # rows of four: points and root pairs
+    w1, x = ws[0, 0], ws[0, 1]  # rows of four: points
     y, z = ws[1, 0], ws[1, 1]
     pair, trip, F, H, Q, F2 = ws[2], ws[3], ws[4], ws[5], ws[6], ws[10]  # 4 × 4 blocks
-    M, N, Z = ws[7], ws[8], ws[9]  # _wrist's
+    M, N, cs6 = ws[7], ws[8], ws[9]  # _wrist's
     # every view made once here: numba counts the references of each view it makes (an atomic increment and
     # decrement, ~20-30 ns each on the test machine), and in the loops below they were made for every arm pose
     G0, K12, K23, G3, K45, K56 = G[0], G[1], G[2], G[3], G[4], G[5]
@@ -346,24 +392,22 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     A = n0 * w1[0] + n1 * w1[1]
     B = n0 * w1[1] - n1 * w1[0]
     C = kz + n0 * K12[0, 3] + n1 * K12[1, 3] + n2 * K12[2, 3] - n2 * w1[2]
-    k1, f = _roots(A, B, C, r2)
+    k1, f, t0, t1, ca, sa, cb, sb = _roots(A, B, C)
     flags |= f
     if k1 == -1:
         flags |= FLAG_SHOULDER
         k1 = 1
-        r2[0] = qref[0] + add[0]
-    for j in range(max(k1, 0)):
-        v1s[j] = r2[j]
+        t0 = qref[0] + add[0]
+        ca = math.cos(t0)
+        sa = math.sin(t0)
     count = 0
     trig = V.shape[1] >= 27  # 4n + 3, n = 6
     for i1 in range(max(k1, 0)):
-        v1 = v1s[i1]
-        c1 = math.cos(v1)
-        s1 = math.sin(v1)
+        v1, c1, s1 = (t0, ca, sa) if i1 == 0 else (t1, cb, sb)
         z[0], z[1], shoulder = _shoulder_cs(vec, w1, c1, s1)
         z[2] = w1[2]
         _inv_apply(K12, z, y)  # W in joint 2's frame before its motion
-        k2, f = _planar(K23, x, y, r2, pair)
+        k2, f = _planar(K23, x, y, pair)
         flags |= f
         if k2 > 0:
             _mrz_cs(G0, c1, s1, F)
@@ -372,8 +416,8 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
             elbow = (pair[i2, 2] * vec[6] >= 0.0) == shoulder
             v2 = pair[i2, 0]
             v3 = pair[i2, 1]
-            c2 = math.cos(v2)
-            s2 = math.sin(v2)
+            c2 = pair[2 + i2, 2]
+            s2 = pair[2 + i2, 3]
             c3 = pair[2 + i2, 0]
             s3 = pair[2 + i2, 1]
             _mrz_cs(F2, c2, s2, F)
@@ -381,7 +425,7 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
             _mrz_cs(H, c3, s3, F)
             _mm(F, G3, H)  # joint 4's frame before its motion, in the world
             _wrist_target(H, Tt, E, Q)
-            k3, f = _wrist(Q, K45, K56, qref[3] + add[3], r2, trip, M, N, Z)
+            k3, f = _wrist(Q, K45, K56, qref[3] + add[3], trip, M, N, cs6)
             flags |= f
             for i3 in range(k3):
                 V[count, 0] = v1
@@ -400,7 +444,7 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
                     _known(V, count, 15, v3, c3, s3)
                     _known(V, count, 18, trip[i3, 0], trip[2 + i3, 0], trip[2 + i3, 1])
                     _known(V, count, 21, trip[i3, 1], trip[2 + i3, 2], trip[2 + i3, 3])
-                    _known(V, count, 24, math.nan, 0.0, 0.0)
+                    _known(V, count, 24, trip[i3, 2], cs6[i3, 0], cs6[i3, 1])
                 count += 1
     return count, flags
 
@@ -425,7 +469,7 @@ def _parallel(G, idx, vec, add, Tt, V, P, path, BT, ws, vs):  # pragma: no cover
     D0 = G[0]
     D1 = G[1]
     D2 = G[2]
-    org, y, x, r2 = ws[0, 0], ws[0, 1], ws[0, 2], ws[0, 3]
+    org, y, x = ws[0, 0], ws[0, 1], ws[0, 2]
     pair, F, H, T = ws[2], ws[4], ws[5], ws[6]
     v, q = vs[3], vs[4]
     if nr == 3:
@@ -443,7 +487,7 @@ def _parallel(G, idx, vec, add, Tt, V, P, path, BT, ws, vs):  # pragma: no cover
     _inv_apply(D0, org, y)
     for r in range(3):
         x[r] = G[2, r, 3]
-    k, f = _planar(D1, x, y, r2, pair)
+    k, f = _planar(D1, x, y, pair)
     flags |= f
     count = 0
     for j in range(k):
@@ -452,9 +496,9 @@ def _parallel(G, idx, vec, add, Tt, V, P, path, BT, ws, vs):  # pragma: no cover
         v[idx[0]] = pair[j, 0]
         v[idx[1]] = pair[j, 1]
         if nr == 3:
-            _mrz(D0, pair[j, 0], F)
+            _mrz_cs(D0, pair[2 + j, 2], pair[2 + j, 3], F)
             _mm(F, D1, H)
-            _mrz(H, pair[j, 1], F)
+            _mrz_cs(H, pair[2 + j, 0], pair[2 + j, 1], F)
             _mm(F, D2, H)
             # Rz(v3) = Hᵀ · R_t · D_3ᵀ
             n00 = 0.0
@@ -494,7 +538,7 @@ def _cartesian(G, vec, add, Tt, qref, V, P, path, BT, ws, vs):  # pragma: no cov
     (count, flags). ws, vs: the workspace (module docstring)."""
     n = add.shape[0]
     flags = 0
-    p0, r2, q = ws[0, 0], ws[0, 2], vs[3]
+    p0, q = ws[0, 0], vs[3]
     T, wr, F, H, Q, D = ws[2], ws[3], ws[4], ws[5], ws[6], ws[10]
     for a in range(4):
         for b in range(4):
@@ -508,7 +552,7 @@ def _cartesian(G, vec, add, Tt, qref, V, P, path, BT, ws, vs):  # pragma: no cov
         k = 1
         wr[0, 0] = math.atan2(Q[1, 0], Q[0, 0])
     else:
-        k, flags = _wrist(Q, G[4], G[5], qref[3] + add[3], r2, wr, ws[7], ws[8], ws[9])
+        k, flags = _wrist(Q, G[4], G[5], qref[3] + add[3], wr, ws[7], ws[8], ws[9])
     count = 0
     for j in range(k):
         for a in range(3, n):
@@ -571,10 +615,10 @@ def solve_all(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out
 def roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out, ws, vs):  # pragma: no cover
     """solve_all into out (MAX_ROOTS, n + 3+) with the workspace ws (WS + k + 1, 4, 4), vs (NV, 16) (module
     docstring). Nothing is allocated. An out of 4n + 3 columns or more also gets each root's known angles: out[i,
-    n + 3 + 3j : n + 6 + 3j] = (v, cos v, sin v), the value of coordinate j's joint variable at which the finder
-    computed its cos and sin, or NaN where it did not (fk_resume's C: an fk at the root's q takes them
-    where its joint value has v's bits, instead of calling cos and sin again); else out's other columns are not
-    written."""
+    n + 3 + 3j : n + 6 + 3j] = (v, cos v, sin v), the value of coordinate j's joint variable whose cos and sin the
+    finder has (to a few units in the last place, from its own terms: _roots, _diff_cs), or NaN where it has none
+    (fk_resume's C: an fk at the root's q takes them where its joint value has v's bits, instead of calling cos and
+    sin); else out's other columns are not written."""
     n = add.shape[0]
     if kind == SPHERICAL:
         count, flags = _spherical(G, vec, add, Tt, qref, out, ws)
@@ -665,7 +709,7 @@ def nearest_inside(rows, L, ref, Q, inside):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def fk_resume(P, path, BT, q, W, qv, T, C, ci, co):  # pragma: no cover - compiled
-    """T (3, 4) <- base · Π A_i(q) along path · tool: _kernels._fk_into's operations in its order (the same bits),
+    """T (3, 4) <- base · Π A_i(q) along path · tool: _kernels._fk_into's operations in its order (its bits, but see C),
     from the last frame the previous call on W, qv left valid for q. W (k + 1, 3, 4) holds base, then the frame after
     each link of the path; qv (k + 1,) holds in qv[0] how many of those links W holds (0 before the first call) and in
     qv[1 + m] the coordinate link m was evaluated at. Consecutive closed-form roots share their first joints (the
@@ -673,10 +717,11 @@ def fk_resume(P, path, BT, q, W, qv, T, C, ci, co):  # pragma: no cover - compil
 
     C[ci, co + 3j : co + 3j + 3] = (v, cos v, sin v): a value of coordinate j's joint variable whose cosine and sine
     are known already (roots_into's known angles); a revolute link of coordinate j whose joint value has v's bits
-    takes them instead of calling cos and sin (the same bits: both are functions of v alone; a NaN v matches
-    nothing). ci < 0: none known (C is not read). _kernels._motion's work is written out here, not called: with
-    inlined helpers that take T, numba kept reference counts (atomic increments and decrements) in this loop, ~20 a
-    call, and this runs ~12 times a target."""
+    takes them instead of calling cos and sin (a NaN v matches nothing). With the root finders' pairs (a few units
+    in the last place from libm's) T differs from _fk_into's by rounding, ~1e-16 m and rad on an arm of metres, which
+    a check against tol (1e-9 by default) cannot tell. ci < 0: none known (C is not read), _fk_into's bits.
+    _kernels._motion's work is written out here, not called: with inlined helpers that take T, numba kept reference
+    counts (atomic increments and decrements) in this loop, ~20 a call, and this runs ~12 times a target."""
     k = path.shape[0]
     m = 0
     held = int(qv[0])

@@ -1,14 +1,18 @@
-"""The closed form's fk checks reuse the root finders' cos and sin and get the same bits (issue #21, per-call cost).
+"""The closed form's fk checks reuse the root finders' cos and sin (issue #21, per-call cost).
 
-roots_into writes, beside each root, the joint values whose cos and sin the finder computed ((v, cos v, sin v) per
+roots_into writes, beside each root, the joint values whose cos and sin the finder has ((v, cos v, sin v) per
 coordinate, NaN where it has none); fk_resume takes them for a link whose joint value has v's bits, and calls cos and
-sin otherwise. The claim that makes this exact: the stored pair is cos and sin of the stored v (checked here on every
-root), and fk_resume takes a pair only when its own joint value has the same bits (checked here with a planted wrong
-pair: taken at v's bits, ignored at a neighbouring float, at -0.0 for +0.0 and at NaN).
+sin otherwise. The finders get those pairs without calling cos or sin (from the terms of each equation, _roots and
+_diff_cs, and for the classic wrist's second root by a half turn of the first), so a pair is cos and sin of its v to
+a few units in the last place, and an fk check that takes them differs from fk by rounding. Checked here: every
+stored pair is cos and sin of its v to 2e-15 on every root; fk_resume takes a pair only when its own joint value has
+the same bits (a planted wrong pair: taken at v's bits, ignored at a neighbouring float, at -0.0 for +0.0 and at
+NaN); and a wrist whose axes are not the classic ones (no half-turn relation) still finds the q a target came from.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -16,7 +20,9 @@ import numpy as np
 
 from app.kinematics import _ik_analytic_kernels as K
 from app.kinematics import _jit, fk, ik_analytic
+from app.kinematics.dh import robot_from_dh
 from app.kinematics.fk import packed
+from app.kinematics.transforms import rotation_log
 from app.robotfile import load_robot
 
 ROBOTS = Path(__file__).resolve().parents[2] / "robots"
@@ -44,23 +50,20 @@ def wide_roots(name: str, seed: int) -> tuple[np.ndarray, int, np.ndarray]:
 
 
 def test_each_known_angle_is_its_roots_joint_value_with_its_own_cos_and_sin() -> None:
-    """On the Puma (offsets 0) and the FANUC (J2 offset -90°): every non-NaN key v of a root is the value its joint
-    variable had in the finder (wrapping v - add gives the root's q), and the pair beside it is exactly (cos v, sin v).
-    The Puma's finder knows v1 … v5 of every root (v6 comes from an atan2: NaN)."""
+    """On the Puma (offsets 0) and the FANUC (J2 offset -90°): every key v of a root is the value its joint variable
+    had in the finder (wrapping v - add gives the root's q), and the pair beside it is (cos v, sin v) to 2e-15: v
+    itself is rounded (by up to 4.4e-16 for |v| <= 2π), and the pair's few products and divisions round again (the
+    largest seen over 600 targets: 7.8e-16). The spherical finder knows all six angles of every root."""
     for name in ("puma560.yaml", "fanuc.yaml"):
         for seed in range(6):
             rows, n, add = wide_roots(name, seed)
             for row in rows:
-                known = 0
                 for j in range(n):
                     v, c, s = row[n + 3 + 3 * j : n + 6 + 3 * j].tolist()
-                    if math.isnan(v):
-                        continue
-                    known += 1
-                    assert bits(c) == bits(math.cos(v)) and bits(s) == bits(math.sin(v))
+                    assert abs(v) <= 2 * math.pi
+                    assert abs(c - math.cos(v)) <= 2e-15 and abs(s - math.sin(v)) <= 2e-15
                     with _jit.interpreted():
                         assert bits(K._wrap(v - add[j])) == bits(row[j])
-                assert math.isnan(row[n + 3 + 15]) and known == 5  # v6 from an atan2
 
 
 def test_fk_resume_takes_a_known_pair_only_at_its_bits() -> None:
@@ -96,3 +99,25 @@ def test_fk_resume_takes_a_known_pair_only_at_its_bits() -> None:
         assert np.array_equal(fk_with(key, v + 0.3), plain(q))  # not taken: cos and sin of q3 itself
     # and a right pair at the right bits gives fk's own bits
     assert np.array_equal(fk_with(v, v), plain(q))
+
+
+def test_a_wrist_without_the_half_turn_relation_finds_the_source_q() -> None:
+    """A Puma whose axis 5 leans 60° from axis 4 (DH α4 = 60°, not ±90°: the wrist is still spherical, but its second
+    wrist root is not the first turned by π). The q a target came from is among the roots (1e-9), and each root meets
+    the target by the public fk (1e-9 m and rad)."""
+    puma = load_robot(ROBOTS / "puma560.yaml")
+    assert puma.dh is not None
+    rows = list(puma.dh.rows)
+    rows[3] = dataclasses.replace(rows[3], alpha=math.radians(60.0))
+    robot = robot_from_dh(dataclasses.replace(puma.dh, rows=tuple(rows)), name="leaning wrist")
+    p = ik_analytic._pack(robot)
+    assert p is not None and p.kind == K.SPHERICAL
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(-2.5, 2.5, size=(20, 6)):
+        T = np.array(fk(robot, q), dtype=np.float64)
+        roots, _ = ik_analytic.roots(robot, T, q, np.ones(6))
+        assert min(np.max(np.abs(np.angle(np.exp(1j * (r[:6] - q))))) for r in roots) <= 1e-9
+        for r in roots:
+            F = fk(robot, r[:6])
+            assert np.linalg.norm(F[:3, 3] - T[:3, 3]) <= 1e-9
+            assert np.linalg.norm(rotation_log(T[:3, :3] @ F[:3, :3].T)) <= 1e-9
