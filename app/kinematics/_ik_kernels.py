@@ -41,7 +41,14 @@ _MU0 = 5e-2  # first step of a cold attempt (a table entry or a random start, fa
 _MU_MIN = 1e-10  # floor: quadratic-like finish near the solution, still positive definite for redundant arms
 _MU_MAX = 1e8  # above this the attempt is stuck (every step made the error worse)
 _MU_DOWN = 0.2  # after an accepted step
-_MU_UP = 5.0  # after a rejected step
+# After a rejected step. Not 1 / _MU_DOWN: with 5, a rejected step and the accepted one after it left μ where it was,
+# and an attempt crawling near a singular pose then rejected every second step at that μ; raised by more than the
+# fall, μ settles where steps are accepted, and an attempt that is stuck reaches _MU_MAX sooner. Measured 2026-12-18
+# (cold, 10,000 targets, seeds 0 / 1, LM-iteration p99, 5 -> 10): Puma 560 76 / 80 -> 69 / 70, Panda 110 / 114 ->
+# 102 / 102, Stanford 32 / 34 -> 31 / 33, UR5 62 / 63 and FANUC 41 / 40 -> 40 / 41, all solved; rejected steps per
+# solve (seed 1) Puma 1.58 -> 1.27, Panda 3.67 -> 3.06. Warm solves the same (Puma mean 5.75 -> 5.76, p99 10). 20 lost
+# a Panda target of 10,000; a fall of 0.25 on cold attempts (Puma 66 / 63) lost a warm FANUC one (its restarts).
+_MU_UP = 10.0
 # An attempt whose cost, over any _STALL_WINDOW consecutive iterations (a sliding window, checked every iteration),
 # did not drop to _STALL_DROP of its value is abandoned. Checked every iteration, a crawling attempt is given up
 # ~2-3 iterations sooner than by fixed windows (5 to 0.7 before): cold LM-iteration p99 on 10,000 targets Stanford
@@ -63,9 +70,13 @@ _NEAR = 1e-10
 # _OUT_MARGIN [rad] outside its limits, no turn by 2π bringing it inside (_outside), is converging to a solution the
 # limits exclude: it is given up there (replayed 2026-12-18, 3,000 targets, seed 1, LM-iteration p99 / mean: Puma 560
 # 83 / 13.7 -> 68 / 13.0, the toolbox's IRB140 176 -> 159, Orion5 123 -> 115; 4 of 1,216 free attempts that would
-# have succeeded were given up on 500 Puma targets, 1,077 of 8,463 iterations saved on those that failed).
+# have succeeded were given up on 500 Puma targets, 1,077 of 8,463 iterations saved on those that failed). The margin
+# 0.05 rad, not 0.2 (2026-12-18, with _MU_UP 10; cold, 10,000 targets, seeds 0-4, LM-iteration p99 / mean): Puma 560
+# 69 / 70 / 72 / 65 / 70 -> 68 / 66 / 67 / 62 / 67, mean 12.9 -> 12.7; Stanford 31 / 33 / 32 / 32 / 33 -> 28 / 29 /
+# 29 / 29 / 29, mean 9.2 -> 9.0; all solved. 0.02 about the same, 0 lost a Puma target (seed 2). Arms without free
+# attempts (UR5, FANUC, Panda) are unchanged.
 _OUT_COST = 1e-3
-_OUT_MARGIN = 0.2
+_OUT_MARGIN = 0.05
 _TABLE_FIRST = 8  # restarts that take the start table's entries; later ones are uniform random starts
 _STEP_MAX = 1.0  # largest joint step of an iteration [rad | m]: a longer one is scaled down (the same direction)
 _TWO_PI = 2.0 * math.pi

@@ -134,7 +134,8 @@ def test_cold_tail_of_the_puma_through_the_numerical_solver() -> None:
     # free of the revolute limits whose solutions are turned into them (2026-12-18): on these 400 targets first
     # attempt 80.0% -> 79.0%, p99 79 -> 104 iterations (the 4th largest of 400; on 10,000 targets, seeds 0 / 1,
     # 110 / 116 -> 85 / 91, 99.99% -> 100% solved); a free attempt nearing a solution outside the limits given up:
-    # p99 76 (10,000 targets: 76 / 80)
+    # p99 76 (10,000 targets: 76 / 80); _MU_UP 10 and _OUT_MARGIN 0.05: first attempt 79.0% -> 80.0%, p99 76 (10,000
+    # targets: 68 / 66)
     check_cold_tail(robot("puma560.yaml"), 0.76, 110, "numerical")
 
 
