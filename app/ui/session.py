@@ -32,6 +32,7 @@ if TYPE_CHECKING:
     from .server import PendantServer
 
 P = TypeVar("P", bound=Panel)
+ONE_WINDOW = 1 << 20  # [messages] viser's window cap for a session's client: every rebuild fits in one
 
 
 class Session:
@@ -48,6 +49,12 @@ class Session:
         self.view: SceneView | None = None
         self.panels: list[Panel] = []
         self.folders = FolderKeeper(client.gui)  # folders kept across rebuilds (a student's collapsed folders stay)
+        # A rebuild reaches the browser as one websocket message. viser sends a client's pending messages in windows
+        # of at most 128 and the page applies each window in its own frame, so a rebuild (hundreds of removals and
+        # additions) was drawn half done: the column emptied, the browser clamped its scroll to the top and the
+        # builder jumped there (headless Chromium, 2-core VM, 2026-12-18: 6 of 30 builder edits; in one window 0 of
+        # 30, the column never shorter than before the edit).
+        client._websock_connection.get_message_buffer().max_window_size = ONE_WINDOW
         # State a panel keeps across GUI rebuilds (a language switch rebuilds every widget): panel name -> anything.
         self.panel_state: dict[str, object] = {}
         self.role = role  # "user", "presenter" or "watcher" (see access.py)

@@ -28,6 +28,16 @@ LAYOUT_JS = """(label) => {
 # canvas is slow to give on a loaded machine; the header's own click handler is what matters).
 CLICK_JS = """(label) => [...document.querySelectorAll('.mantine-Paper-root')].find(
     (el) => el.firstChild && el.firstChild.nodeType === 3 && el.firstChild.textContent === label).click()"""
+# The column's lowest height from now on, in every frame drawn (a ResizeObserver reports once a frame after layout).
+WATCH_HEIGHT_JS = """() => {
+  const vp = document.querySelector('.mantine-ScrollArea-viewport');
+  window.pendantMinHeight = vp.scrollHeight;
+  if (window.pendantHeightWatch) window.pendantHeightWatch.disconnect();
+  window.pendantHeightWatch = new ResizeObserver(() => {
+    window.pendantMinHeight = Math.min(window.pendantMinHeight, vp.scrollHeight); });
+  window.pendantHeightWatch.observe(vp.firstElementChild);
+  return vp.scrollHeight;
+}"""
 SCROLL_JS = """([label, y]) => {
   const vp = document.querySelector('.mantine-ScrollArea-viewport');
   const header = [...document.querySelectorAll('.mantine-Paper-root')].find(
@@ -45,23 +55,37 @@ def test_a_builder_edit_keeps_collapsed_folders_and_the_scroll_position(tmp_path
             page.get_by_text("J1 (R, °)").wait_for(timeout=120_000)
             session = next(iter(server.sessions.values()))
             layout = lambda label: page.evaluate(LAYOUT_JS, label)  # noqa: E731
+
+            def scrolled_to(label: str, y: float) -> bool:
+                """Scroll the folder's header to y and say whether it is there: the builder's widgets arrive over a
+                few frames, and until the last one the column may be too short to scroll that far."""
+                page.evaluate(SCROLL_JS, [label, y])
+                return abs(layout(label)["y"] - y) < 2
+
             open_teach = layout("Teach")["folderHeight"]
             page.evaluate(CLICK_JS, "Teach")  # collapse Teach
-            assert wait_until(lambda: layout("Teach")["folderHeight"] < open_teach / 3, timeout=30)
-            collapsed = layout("Teach")["folderHeight"]
+            heights: list[float] = []
+
+            def collapsed_and_still() -> bool:
+                """Teach's height below a third of its open one and the same as 0.3 s before (its collapse animates)."""
+                heights.append(layout("Teach")["folderHeight"])
+                page.wait_for_timeout(300)
+                return heights[-1] < open_teach / 3 and layout("Teach")["folderHeight"] == heights[-1]
+
+            assert wait_until(collapsed_and_still, timeout=30)
+            collapsed = heights[-1]
             page.evaluate(CLICK_JS, "Robot builder")  # open the builder (collapsed by default)
             page.get_by_role("button", name="Add joint").wait_for(timeout=60_000)
-            page.evaluate(SCROLL_JS, ["Robot builder", 55])
-            assert wait_until(lambda: abs(layout("Robot builder")["y"] - 55) < 2, timeout=10)
+            assert wait_until(lambda: scrolled_to("Robot builder", 55), timeout=10)
             assert layout("Robot builder")["scrollTop"] > 100  # the panel is really scrolled
 
             page.screenshot(path=str(tmp_path / "before_edit.png"))
 
             def edit(a: int) -> tuple[dict, dict]:
                 """Set J1's a [mm] in the page; the layout before and after the rebuilt widgets arrive."""
-                page.evaluate(SCROLL_JS, ["Robot builder", 55])
-                assert wait_until(lambda: abs(layout("Robot builder")["y"] - 55) < 2, timeout=10)
+                assert wait_until(lambda: scrolled_to("Robot builder", 55), timeout=10)
                 before = layout("Robot builder")
+                height = page.evaluate(WATCH_HEIGHT_JS)
                 panel = session.panel(BuilderPanel)
                 box = page.locator(f'[id="{panel.numbers["a"]._impl.uuid}"]')  # viser gives an input its widget's id
                 box.fill(str(a))  # viser sends a number box's value as it changes: the edit is taken at once
@@ -70,6 +94,10 @@ def test_a_builder_edit_keeps_collapsed_folders_and_the_scroll_position(tmp_path
                 new_box.wait_for(timeout=60_000)
                 assert new_box.input_value() == str(a) and session.panel(BuilderPanel).doc.draft["joints"][0]["a"] == a
                 page.wait_for_timeout(1000)  # let the rebuilt widgets settle
+                # drawn whole in one frame: a rebuild applied over several frames empties the column first, and the
+                # browser clamps the scroll position to what is left (viser's 128-message windows, session.ONE_WINDOW)
+                lowest = page.evaluate("() => window.pendantMinHeight")
+                assert lowest > 0.9 * height, (height, lowest)
                 return before, layout("Robot builder")
 
             # The first edit shows the robot being built instead of scara.yaml: the folders above the builder follow
