@@ -127,116 +127,121 @@ def _wrap(v):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _mrz_cs(A, c, s, out):  # pragma: no cover - compiled
-    """out (4, 4) <- A · Rz(v) for c = cos v, s = sin v."""
+def _mrz_cs(A, a, c, s, R, o):  # pragma: no cover - compiled
+    """R[o] (4, 4) <- A[a] · Rz(v) for c = cos v, s = sin v. (Matrices here are blocks of (m, 4, 4) arrays named by
+    their index, G's or the workspace's: a view of a block costs numba a reference count, module docstring.)"""
     for r in range(4):
-        x = A[r, 0]
-        y = A[r, 1]
-        out[r, 0] = c * x + s * y
-        out[r, 1] = c * y - s * x
-        out[r, 2] = A[r, 2]
-        out[r, 3] = A[r, 3]
+        x = A[a, r, 0]
+        y = A[a, r, 1]
+        R[o, r, 0] = c * x + s * y
+        R[o, r, 1] = c * y - s * x
+        R[o, r, 2] = A[a, r, 2]
+        R[o, r, 3] = A[a, r, 3]
 
 
 @njit(cache=True, inline="always")
-def _mm(A, B, out):  # pragma: no cover - compiled
-    """out (4, 4) <- A · B for rigid transforms."""
+def _mm(A, a, B, b, R, o):  # pragma: no cover - compiled
+    """R[o] (4, 4) <- A[a] · B[b] for rigid transforms."""
     for r in range(3):
         for c in range(4):
-            s = A[r, 0] * B[0, c] + A[r, 1] * B[1, c] + A[r, 2] * B[2, c]
+            s = A[a, r, 0] * B[b, 0, c] + A[a, r, 1] * B[b, 1, c] + A[a, r, 2] * B[b, 2, c]
             if c == 3:
-                s += A[r, 3]
-            out[r, c] = s
-    out[3, 0] = 0.0
-    out[3, 1] = 0.0
-    out[3, 2] = 0.0
-    out[3, 3] = 1.0
+                s += A[a, r, 3]
+            R[o, r, c] = s
+    R[o, 3, 0] = 0.0
+    R[o, 3, 1] = 0.0
+    R[o, 3, 2] = 0.0
+    R[o, 3, 3] = 1.0
 
 
 @njit(cache=True, inline="always")
-def _inv_apply(T, p, out):  # pragma: no cover - compiled
-    """out (3,) <- T⁻¹ · p for a rigid T (4, 4) and a point p (3,)."""
-    d0 = p[0] - T[0, 3]
-    d1 = p[1] - T[1, 3]
-    d2 = p[2] - T[2, 3]
-    for k in range(3):
-        out[k] = T[0, k] * d0 + T[1, k] * d1 + T[2, k] * d2
+def _inv_apply(T, t, p0, p1, p2):  # pragma: no cover - compiled
+    """T[t]⁻¹ · p (3 floats) for a rigid T[t] (4, 4) and a point p (p0, p1, p2)."""
+    d0 = p0 - T[t, 0, 3]
+    d1 = p1 - T[t, 1, 3]
+    d2 = p2 - T[t, 2, 3]
+    return (
+        T[t, 0, 0] * d0 + T[t, 1, 0] * d1 + T[t, 2, 0] * d2,
+        T[t, 0, 1] * d0 + T[t, 1, 1] * d1 + T[t, 2, 1] * d2,
+        T[t, 0, 2] * d0 + T[t, 1, 2] * d1 + T[t, 2, 2] * d2,
+    )
 
 
 @njit(cache=True, inline="always")
-def _plane(Kc, x):  # pragma: no cover - compiled
-    """(p (2), u1 (2), u2 (2)) of the planar 2R of _planar: Kc · Rz(v_b) · x has xy p + cos v_b · u1 + sin v_b · u2."""
-    p0 = Kc[0, 3]
-    p1 = Kc[1, 3]
-    u10 = Kc[0, 0] * x[0] + Kc[0, 1] * x[1]
-    u11 = Kc[1, 0] * x[0] + Kc[1, 1] * x[1]
-    u20 = -Kc[0, 0] * x[1] + Kc[0, 1] * x[0]
-    u21 = -Kc[1, 0] * x[1] + Kc[1, 1] * x[0]
+def _plane(K, k, x0, x1):  # pragma: no cover - compiled
+    """(p (2), u1 (2), u2 (2)) of the planar 2R of _planar: K[k] · Rz(v_b) · x has xy p + cos v_b · u1 + sin v_b ·
+    u2."""
+    p0 = K[k, 0, 3]
+    p1 = K[k, 1, 3]
+    u10 = K[k, 0, 0] * x0 + K[k, 0, 1] * x1
+    u11 = K[k, 1, 0] * x0 + K[k, 1, 1] * x1
+    u20 = -K[k, 0, 0] * x1 + K[k, 0, 1] * x0
+    u21 = -K[k, 1, 0] * x1 + K[k, 1, 1] * x0
     return p0, p1, u10, u11, u20, u21
 
 
 @njit(cache=True, inline="always")
-def _planar(Kc, x, y, out):  # pragma: no cover - compiled
-    """The planar 2R Rz(v_a) · Kc · Rz(v_b) · x = y in the xy plane (Kc maps z to ±z): rows (v_a, v_b, cross) into
-    out (4, 4), cross = (link 1 × link 2) · z, the elbow's side, and (cos v_b, sin v_b, cos v_a, sin v_a) into
-    out[2 + row] (_roots', _diff_cs'); returns (count, flags). x, y (3,) points; only their xy parts enter."""
-    p0, p1, u10, u11, u20, u21 = _plane(Kc, x)
+def _planar(K, k, x0, x1, y0, y1, R, o):  # pragma: no cover - compiled
+    """The planar 2R Rz(v_a) · K[k] · Rz(v_b) · x = y in the xy plane (K[k] maps z to ±z; x, y points given by their
+    xy): rows (v_a, v_b, cross) into R[o] (4, 4), cross = (link 1 × link 2) · z, the elbow's side, and (cos v_b,
+    sin v_b, cos v_a, sin v_a) into R[o, 2 + row] (_roots', _diff_cs'); returns (count, flags)."""
+    p0, p1, u10, u11, u20, u21 = _plane(K, k, x0, x1)
     A = 2.0 * (p0 * u10 + p1 * u11)
     B = 2.0 * (p0 * u20 + p1 * u21)
-    C = y[0] * y[0] + y[1] * y[1] - p0 * p0 - p1 * p1 - x[0] * x[0] - x[1] * x[1]
-    k, flags, t0, t1, c0, s0, c1, s1 = _roots(A, B, C)
-    if k <= 0:
-        return 0, flags  # k = -1 needs zero-length links, which detection rules out
-    ay = math.atan2(y[1], y[0])
-    ry = math.sqrt(y[0] * y[0] + y[1] * y[1])
-    for j in range(k):
+    C = y0 * y0 + y1 * y1 - p0 * p0 - p1 * p1 - x0 * x0 - x1 * x1
+    n, flags, t0, t1, c0, s0, c1, s1 = _roots(A, B, C)
+    if n <= 0:
+        return 0, flags  # n = -1 needs zero-length links, which detection rules out
+    ay = math.atan2(y1, y0)
+    ry = math.sqrt(y0 * y0 + y1 * y1)
+    for j in range(n):
         v_b, c, s = (t0, c0, s0) if j == 0 else (t1, c1, s1)
-        g0, g1, cross = _elbow_cs(Kc, x, c, s)
+        g0, g1, cross = _elbow_cs(K, k, x0, x1, c, s)
         v_a = ay - math.atan2(g1, g0)
-        out[j, 0] = v_a
-        out[j, 1] = v_b
-        out[j, 2] = cross
-        out[2 + j, 0] = c
-        out[2 + j, 1] = s
-        out[2 + j, 2], out[2 + j, 3] = _diff_cs(y[0], y[1], ry, g0, g1, v_a)
-    return k, flags
+        R[o, j, 0] = v_a
+        R[o, j, 1] = v_b
+        R[o, j, 2] = cross
+        R[o, 2 + j, 0] = c
+        R[o, 2 + j, 1] = s
+        R[o, 2 + j, 2], R[o, 2 + j, 3] = _diff_cs(y0, y1, ry, g0, g1, v_a)
+    return n, flags
 
 
 @njit(cache=True, inline="always")
-def _elbow(Kc, x, v_b):  # pragma: no cover - compiled
-    """(g0, g1, cross) of the planar 2R of _planar at its second joint's value v_b: g the xy of Kc · Rz(v_b) · x,
+def _elbow(K, k, x0, x1, v_b):  # pragma: no cover - compiled
+    """(g0, g1, cross) of the planar 2R of _planar at its second joint's value v_b: g the xy of K[k] · Rz(v_b) · x,
     cross = (link 1 × link 2) · z, the elbow's side (the configuration's sign)."""
-    return _elbow_cs(Kc, x, math.cos(v_b), math.sin(v_b))
+    return _elbow_cs(K, k, x0, x1, math.cos(v_b), math.sin(v_b))
 
 
 @njit(cache=True, inline="always")
-def _elbow_cs(Kc, x, c, s):  # pragma: no cover - compiled
+def _elbow_cs(K, k, x0, x1, c, s):  # pragma: no cover - compiled
     """_elbow at the v_b with c = cos v_b, s = sin v_b."""
-    p0, p1, u10, u11, u20, u21 = _plane(Kc, x)
+    p0, p1, u10, u11, u20, u21 = _plane(K, k, x0, x1)
     g0 = p0 + c * u10 + s * u20
     g1 = p1 + c * u11 + s * u21
     return g0, g1, p0 * (g1 - p1) - p1 * (g0 - p0)
 
 
 @njit(cache=True, inline="always")
-def _wrist(Q, K45, K56, v4_ref, out, M, N, cs6):  # pragma: no cover - compiled
-    """Rz(v4) · K45 · Rz(v5) · K56 · Rz(v6) = Q (rotations; Q (3+, 3+)): rows (v4, v5, v6, bend) into out (4, 4),
-    bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend, (cos v4, sin v4, cos v5, sin v5) into
-    out[2 + row] and (cos v6, sin v6) into cs6[row, 0:2] (each to a few units in the last place, without a cos or
-    sin: _roots, _diff_cs, and v6's atan2 arguments over their length); returns (count, flags). M, N (4, 4)
-    scratch. Paden–Kahan subproblem 2 for axis 6's direction, then v6 (Murray, Li & Sastry, A Mathematical
-    Introduction to Robotic Manipulation, 1994, sec. 3.3).
+def _wrist(ws, Q, G, v4_ref, o, M, N, C6):  # pragma: no cover - compiled
+    """Rz(v4) · K45 · Rz(v5) · K56 · Rz(v6) = ws[Q] (rotations, K45 = G[4], K56 = G[5]): rows (v4, v5, v6, bend)
+    into ws[o] (4, 4), bend = ((axis 4 × axis 6) · axis 5), the sign of the wrist's bend, (cos v4, sin v4, cos v5,
+    sin v5) into ws[o, 2 + row] and (cos v6, sin v6) into ws[C6, row, 0:2] (each to a few units in the last place,
+    without a cos or sin: _roots, _diff_cs, and v6's atan2 arguments over their length); returns (count, flags).
+    ws[M], ws[N] scratch. Paden–Kahan subproblem 2 for axis 6's direction, then v6 (Murray, Li & Sastry, A
+    Mathematical Introduction to Robotic Manipulation, 1994, sec. 3.3).
 
     The classic wrist (axis 5 ⊥ axis 4, axis 6 along axis 4 at v5 = 0, both to _ORTHO): its second root is the
     first one flipped, (v4 ± π, v5', v6 ± π) with v5' = −v5 (mod 2π): Rz(π) · K45 · Rz(−v5) · K56 · Rz(π) =
     K45 · Rz(v5) · K56 there (a half turn about axis 4 is one about axis 6 at v5 = 0, and it turns Rz(v5) to Rz(−v5)),
     and _roots' φ is 0 or π (A = ±1, B = 0), so v5' is its second root. Its v4, v6 and their cos and sin are the
     first root's, turned by π (no atan2); not at a wrist singularity (|g_xy| <= 1e-9), where v4 is taken from v4_ref."""
-    u0, u1, u2, m0, m1, m2, um = _axes(K45, K56)
+    u0, u1, u2, m0, m1, m2, um = _axes(G)
     x2 = u0 * m1 - u1 * m0  # (u × m) · z; its x and y enter h (_bend)
-    g0 = Q[0, 2]
-    g1 = Q[1, 2]
-    g2 = Q[2, 2]
+    g0 = ws[Q, 0, 2]
+    g1 = ws[Q, 1, 2]
+    g2 = ws[Q, 2, 2]
     k, flags, t0, t1, c0, s0, c1, s1 = _roots(m2 - um * u2, x2, g2 - um * u2)
     if k <= 0:
         return 0, flags
@@ -245,18 +250,18 @@ def _wrist(Q, K45, K56, v4_ref, out, M, N, cs6):  # pragma: no cover - compiled
     flip = gxy > 1e-9 and abs(u2) <= _ORTHO and abs(m0) <= _ORTHO and abs(m1) <= _ORTHO
     for j in range(k):
         v5, c5, s5 = (t0, c0, s0) if j == 0 else (t1, c1, s1)
-        h0, h1, bend = _bend_cs(K45, K56, c5, s5)
-        out[j, 1] = v5
-        out[j, 3] = bend
-        out[2 + j, 2] = c5
-        out[2 + j, 3] = s5
+        h0, h1, bend = _bend_cs(G, c5, s5)
+        ws[o, j, 1] = v5
+        ws[o, j, 3] = bend
+        ws[o, 2 + j, 2] = c5
+        ws[o, 2 + j, 3] = s5
         if j == 1 and flip:
-            out[1, 0] = _half_turn(out[0, 0])
-            out[1, 2] = _half_turn(out[0, 2])
-            out[3, 0] = -out[2, 0]
-            out[3, 1] = -out[2, 1]
-            cs6[1, 0] = -cs6[0, 0]
-            cs6[1, 1] = -cs6[0, 1]
+            ws[o, 1, 0] = _half_turn(ws[o, 0, 0])
+            ws[o, 1, 2] = _half_turn(ws[o, 0, 2])
+            ws[o, 3, 0] = -ws[o, 2, 0]
+            ws[o, 3, 1] = -ws[o, 2, 1]
+            ws[C6, 1, 0] = -ws[C6, 0, 0]
+            ws[C6, 1, 1] = -ws[C6, 0, 1]
             continue
         if gxy <= 1e-12:
             v4 = v4_ref
@@ -271,22 +276,22 @@ def _wrist(Q, K45, K56, v4_ref, out, M, N, cs6):  # pragma: no cover - compiled
         # N = (Rz(v4) · K45 · Rz(v5) · K56)ᵀ · Q: a rotation about z by v6
         for a in range(3):
             for b in range(4):
-                M[a, b] = 1.0 if a == b else 0.0
-        M[0, 0] = c4
-        M[0, 1] = -s4
-        M[1, 0] = s4
-        M[1, 1] = c4
-        _mm(M, K45, N)
-        _mrz_cs(N, c5, s5, M)
-        _mm(M, K56, N)
-        n00 = N[0, 0] * Q[0, 0] + N[1, 0] * Q[1, 0] + N[2, 0] * Q[2, 0]
-        n10 = N[0, 1] * Q[0, 0] + N[1, 1] * Q[1, 0] + N[2, 1] * Q[2, 0]
+                ws[M, a, b] = 1.0 if a == b else 0.0
+        ws[M, 0, 0] = c4
+        ws[M, 0, 1] = -s4
+        ws[M, 1, 0] = s4
+        ws[M, 1, 1] = c4
+        _mm(ws, M, G, 4, ws, N)
+        _mrz_cs(ws, N, c5, s5, ws, M)
+        _mm(ws, M, G, 5, ws, N)
+        n00 = ws[N, 0, 0] * ws[Q, 0, 0] + ws[N, 1, 0] * ws[Q, 1, 0] + ws[N, 2, 0] * ws[Q, 2, 0]
+        n10 = ws[N, 0, 1] * ws[Q, 0, 0] + ws[N, 1, 1] * ws[Q, 1, 0] + ws[N, 2, 1] * ws[Q, 2, 0]
         v6 = math.atan2(n10, n00)
-        out[j, 0] = v4
-        out[j, 2] = v6
-        out[2 + j, 0] = c4
-        out[2 + j, 1] = s4
-        cs6[j, 0], cs6[j, 1] = _diff_cs(n00, n10, math.sqrt(n00 * n00 + n10 * n10), 1.0, 0.0, v6)  # (n00, n10)/|n|
+        ws[o, j, 0] = v4
+        ws[o, j, 2] = v6
+        ws[o, 2 + j, 0] = c4
+        ws[o, 2 + j, 1] = s4
+        ws[C6, j, 0], ws[C6, j, 1] = _diff_cs(n00, n10, math.sqrt(n00 * n00 + n10 * n10), 1.0, 0.0, v6)  # n / |n|
     return k, flags
 
 
@@ -297,30 +302,30 @@ def _half_turn(v):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _axes(K45, K56):  # pragma: no cover - compiled
-    """(u (3), m (3), u · m) of the wrist of _wrist: u = axis 5 in joint 4's moving frame (K45's z), m = axis 6 at
-    v5 = 0 (K45 · K56's z)."""
-    u0 = K45[0, 2]
-    u1 = K45[1, 2]
-    u2 = K45[2, 2]
-    m0 = K45[0, 0] * K56[0, 2] + K45[0, 1] * K56[1, 2] + K45[0, 2] * K56[2, 2]
-    m1 = K45[1, 0] * K56[0, 2] + K45[1, 1] * K56[1, 2] + K45[1, 2] * K56[2, 2]
-    m2 = K45[2, 0] * K56[0, 2] + K45[2, 1] * K56[1, 2] + K45[2, 2] * K56[2, 2]
+def _axes(G):  # pragma: no cover - compiled
+    """(u (3), m (3), u · m) of the wrist of _wrist (K45 = G[4], K56 = G[5]): u = axis 5 in joint 4's moving frame
+    (K45's z), m = axis 6 at v5 = 0 (K45 · K56's z)."""
+    u0 = G[4, 0, 2]
+    u1 = G[4, 1, 2]
+    u2 = G[4, 2, 2]
+    m0 = G[4, 0, 0] * G[5, 0, 2] + G[4, 0, 1] * G[5, 1, 2] + G[4, 0, 2] * G[5, 2, 2]
+    m1 = G[4, 1, 0] * G[5, 0, 2] + G[4, 1, 1] * G[5, 1, 2] + G[4, 1, 2] * G[5, 2, 2]
+    m2 = G[4, 2, 0] * G[5, 0, 2] + G[4, 2, 1] * G[5, 1, 2] + G[4, 2, 2] * G[5, 2, 2]
     um = u0 * m0 + u1 * m1 + u2 * m2
     return u0, u1, u2, m0, m1, m2, um
 
 
 @njit(cache=True)
-def _bend(K45, K56, v5):  # pragma: no cover - compiled
+def _bend(G, v5):  # pragma: no cover - compiled
     """(h0, h1, bend) of the wrist of _wrist at v5: h the xy of axis 6's direction in joint 4's moving frame,
     bend = (axis 4 × axis 6) · axis 5 (its sign: the wrist's configuration)."""
-    return _bend_cs(K45, K56, math.cos(v5), math.sin(v5))
+    return _bend_cs(G, math.cos(v5), math.sin(v5))
 
 
 @njit(cache=True, inline="always")
-def _bend_cs(K45, K56, c, s):  # pragma: no cover - compiled
+def _bend_cs(G, c, s):  # pragma: no cover - compiled
     """_bend at the v5 with c = cos v5, s = sin v5."""
-    u0, u1, u2, m0, m1, m2, um = _axes(K45, K56)
+    u0, u1, u2, m0, m1, m2, um = _axes(G)
     x0 = u1 * m2 - u2 * m1
     x1 = u2 * m0 - u0 * m2
     h0 = um * u0 + c * (m0 - um * u0) + s * x0
@@ -329,69 +334,79 @@ def _bend_cs(K45, K56, c, s):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _wrist_target(F, Tt, E, Q):  # pragma: no cover - compiled
-    """Q (3, 3) <- F.Rᵀ · R_t · E.Rᵀ: the rotation the wrist must make from joint 4's frame F to the target."""
+def _wrist_target(F, f, Tt, E, e, R, o):  # pragma: no cover - compiled
+    """R[o] (3 × 3 of it) <- F[f].Rᵀ · R_t · E[e].Rᵀ: the rotation the wrist must make from joint 4's frame F[f] to
+    the target."""
     for a in range(3):
         for b in range(3):
             acc = 0.0
             for m in range(3):
-                t = Tt[m, 0] * E[b, 0] + Tt[m, 1] * E[b, 1] + Tt[m, 2] * E[b, 2]
-                acc += F[m, a] * t
-            Q[a, b] = acc
+                t = Tt[m, 0] * E[e, b, 0] + Tt[m, 1] * E[e, b, 1] + Tt[m, 2] * E[e, b, 2]
+                acc += F[f, m, a] * t
+            R[o, a, b] = acc
 
 
 @njit(cache=True, inline="always")
-def _centres(G, vec, Tt, w1, x, y6, W):  # pragma: no cover - compiled
-    """w1 (3+,) <- the wrist centre of target Tt in joint 1's frame before its motion; x (3+,) <- the wrist centre in
-    joint 3's moving frame (a constant of the arm): _spherical's points. y6, W (3+,) scratch."""
-    _inv_apply(G[6], vec[3:6], y6)  # the wrist centre in the tool frame
-    for r in range(3):
-        W[r] = Tt[r, 0] * y6[0] + Tt[r, 1] * y6[1] + Tt[r, 2] * y6[2] + Tt[r, 3]
-    _inv_apply(G[0], W, w1)
-    w4 = vec[0:3]
-    for r in range(3):
-        x[r] = G[3, r, 0] * w4[0] + G[3, r, 1] * w4[1] + G[3, r, 2] * w4[2] + G[3, r, 3]
+def _centres(G, vec, Tt):  # pragma: no cover - compiled
+    """(w (3), x (3)): w the wrist centre of target Tt in joint 1's frame before its motion, x the wrist centre in
+    joint 3's moving frame (a constant of the arm): _spherical's points."""
+    y0, y1, y2 = _inv_apply(G, 6, vec[3], vec[4], vec[5])  # the wrist centre in the tool frame
+    W0 = Tt[0, 0] * y0 + Tt[0, 1] * y1 + Tt[0, 2] * y2 + Tt[0, 3]
+    W1 = Tt[1, 0] * y0 + Tt[1, 1] * y1 + Tt[1, 2] * y2 + Tt[1, 3]
+    W2 = Tt[2, 0] * y0 + Tt[2, 1] * y1 + Tt[2, 2] * y2 + Tt[2, 3]
+    w0, w1, w2 = _inv_apply(G, 0, W0, W1, W2)
+    x0 = G[3, 0, 0] * vec[0] + G[3, 0, 1] * vec[1] + G[3, 0, 2] * vec[2] + G[3, 0, 3]
+    x1 = G[3, 1, 0] * vec[0] + G[3, 1, 1] * vec[1] + G[3, 1, 2] * vec[2] + G[3, 1, 3]
+    x2 = G[3, 2, 0] * vec[0] + G[3, 2, 1] * vec[1] + G[3, 2, 2] * vec[2] + G[3, 2, 3]
+    return w0, w1, w2, x0, x1, x2
 
 
 @njit(cache=True)
-def _shoulder(vec, w1, v1):  # pragma: no cover - compiled
-    """(z0, z1, front): the xy of the wrist centre in joint 1's moving frame at v1, and whether it lies in front."""
-    return _shoulder_cs(vec, w1, math.cos(v1), math.sin(v1))
+def _shoulder(vec, w0, w1, v1):  # pragma: no cover - compiled
+    """(z0, z1, front): the xy of the wrist centre (w0, w1 in joint 1's frame) in joint 1's moving frame at v1, and
+    whether it lies in front."""
+    return _shoulder_cs(vec, w0, w1, math.cos(v1), math.sin(v1))
 
 
 @njit(cache=True, inline="always")
-def _shoulder_cs(vec, w1, c, s):  # pragma: no cover - compiled
+def _shoulder_cs(vec, w0, w1, c, s):  # pragma: no cover - compiled
     """_shoulder at the v1 with c = cos v1, s = sin v1."""
-    z0 = c * w1[0] + s * w1[1]
-    z1 = -s * w1[0] + c * w1[1]
+    z0 = c * w0 + s * w1
+    z1 = -s * w0 + c * w1
     return z0, z1, vec[7] * z0 + vec[8] * z1 >= 0.0
+
+
+# the root finders' workspace blocks (ws, module docstring): 0 and 1 are fk's (roots_into) and rows of points
+_PAIR = 2  # _planar's rows
+_TRIP = 3  # _wrist's rows
+_F = 4
+_H = 5
+_Q = 6  # the wrist's target rotation
+_M = 7
+_N = 8
+_C6 = 9  # _wrist's cos and sin of v6
+_F2 = 10
 
 
 @njit(cache=True)
 def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     """All (v1 … v6) of a spherical-wrist arm into V[:, 0:6] (MAX_ROOTS, 9+) and their configurations into V[:, 8]
     (CODE_*: see ik_geometry.Config for the signs); returns (count, flags). vec[6] = σ, vec[7:9] the front direction
-    (xy in joint 1's moving frame). ws: the workspace (module docstring). A V of 27 columns or more also gets each
-    root's known angles in V[:, 9:27] (roots_into's layout): v1 … v6 with their cos and sin, which the finder has
-    without calling cos or sin (_roots, _diff_cs, _wrist), for the root and for fk."""
+    (xy in joint 1's moving frame). ws: the workspace (module docstring), its blocks by number and G's by index,
+    points as floats: no views (each cost numba a reference count, an atomic increment and decrement; the ~22 this
+    made a call were ~0.5 µs, docs/benchmarks.md, session 9). A V of 27 columns or more also gets each root's known
+    angles in V[:, 9:27] (roots_into's layout): v1 … v6 with their cos and sin, which the finder has without calling
+    cos or sin (_roots, _diff_cs, _wrist), for the root and for fk."""
     flags = 0
-    E = G[6]
-    w1, x = ws[0, 0], ws[0, 1]  # rows of four: points
-    y, z = ws[1, 0], ws[1, 1]
-    pair, trip, F, H, Q, F2 = ws[2], ws[3], ws[4], ws[5], ws[6], ws[10]  # 4 × 4 blocks
-    M, N, cs6 = ws[7], ws[8], ws[9]  # _wrist's
-    # every view made once here: numba counts the references of each view it makes (an atomic increment and
-    # decrement, ~20-30 ns each on the test machine), and in the loops below they were made for every arm pose
-    G0, K12, K23, G3, K45, K56 = G[0], G[1], G[2], G[3], G[4], G[5]
-    _centres(G, vec, Tt, w1, x, ws[1, 2], ws[1, 3])
-    # axes 2 ∥ 3: W's coordinate along axis 2 is fixed, k = z of K23 · Rz(v3) · x
-    kz = K23[2, 2] * x[2] + K23[2, 3]
-    n0 = K12[0, 2]
-    n1 = K12[1, 2]
-    n2 = K12[2, 2]
-    A = n0 * w1[0] + n1 * w1[1]
-    B = n0 * w1[1] - n1 * w1[0]
-    C = kz + n0 * K12[0, 3] + n1 * K12[1, 3] + n2 * K12[2, 3] - n2 * w1[2]
+    w0, w1, w2, x0, x1, x2 = _centres(G, vec, Tt)
+    # axes 2 ∥ 3: W's coordinate along axis 2 is fixed, k = z of K23 · Rz(v3) · x (K12 = G[1], K23 = G[2])
+    kz = G[2, 2, 2] * x2 + G[2, 2, 3]
+    n0 = G[1, 0, 2]
+    n1 = G[1, 1, 2]
+    n2 = G[1, 2, 2]
+    A = n0 * w0 + n1 * w1
+    B = n0 * w1 - n1 * w0
+    C = kz + n0 * G[1, 0, 3] + n1 * G[1, 1, 3] + n2 * G[1, 2, 3] - n2 * w2
     k1, f, t0, t1, ca, sa, cb, sb = _roots(A, B, C)
     flags |= f
     if k1 == -1:
@@ -404,47 +419,47 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     trig = V.shape[1] >= 27  # 4n + 3, n = 6
     for i1 in range(max(k1, 0)):
         v1, c1, s1 = (t0, ca, sa) if i1 == 0 else (t1, cb, sb)
-        z[0], z[1], shoulder = _shoulder_cs(vec, w1, c1, s1)
-        z[2] = w1[2]
-        _inv_apply(K12, z, y)  # W in joint 2's frame before its motion
-        k2, f = _planar(K23, x, y, pair)
+        z0, z1, shoulder = _shoulder_cs(vec, w0, w1, c1, s1)
+        y0, y1, _ = _inv_apply(G, 1, z0, z1, w2)  # W in joint 2's frame before its motion
+        k2, f = _planar(G, 2, x0, x1, y0, y1, ws, _PAIR)
         flags |= f
         if k2 > 0:
-            _mrz_cs(G0, c1, s1, F)
-            _mm(F, K12, F2)  # joint 2's frame before its motion, in the world: the same for both elbows
+            _mrz_cs(G, 0, c1, s1, ws, _F)
+            _mm(ws, _F, G, 1, ws, _F2)  # joint 2's frame before its motion, in the world: the same for both elbows
         for i2 in range(k2):
-            elbow = (pair[i2, 2] * vec[6] >= 0.0) == shoulder
-            v2 = pair[i2, 0]
-            v3 = pair[i2, 1]
-            c2 = pair[2 + i2, 2]
-            s2 = pair[2 + i2, 3]
-            c3 = pair[2 + i2, 0]
-            s3 = pair[2 + i2, 1]
-            _mrz_cs(F2, c2, s2, F)
-            _mm(F, K23, H)
-            _mrz_cs(H, c3, s3, F)
-            _mm(F, G3, H)  # joint 4's frame before its motion, in the world
-            _wrist_target(H, Tt, E, Q)
-            k3, f = _wrist(Q, K45, K56, qref[3] + add[3], trip, M, N, cs6)
+            elbow = (ws[_PAIR, i2, 2] * vec[6] >= 0.0) == shoulder
+            v2 = ws[_PAIR, i2, 0]
+            v3 = ws[_PAIR, i2, 1]
+            c2 = ws[_PAIR, 2 + i2, 2]
+            s2 = ws[_PAIR, 2 + i2, 3]
+            c3 = ws[_PAIR, 2 + i2, 0]
+            s3 = ws[_PAIR, 2 + i2, 1]
+            _mrz_cs(ws, _F2, c2, s2, ws, _F)
+            _mm(ws, _F, G, 2, ws, _H)
+            _mrz_cs(ws, _H, c3, s3, ws, _F)
+            _mm(ws, _F, G, 3, ws, _H)  # joint 4's frame before its motion, in the world
+            _wrist_target(ws, _H, Tt, G, 6, ws, _Q)
+            k3, f = _wrist(ws, _Q, G, qref[3] + add[3], _TRIP, _M, _N, _C6)
             flags |= f
             for i3 in range(k3):
                 V[count, 0] = v1
                 V[count, 1] = v2
                 V[count, 2] = v3
-                V[count, 3] = trip[i3, 0]
-                V[count, 4] = trip[i3, 1]
-                V[count, 5] = trip[i3, 2]
+                V[count, 3] = ws[_TRIP, i3, 0]
+                V[count, 4] = ws[_TRIP, i3, 1]
+                V[count, 5] = ws[_TRIP, i3, 2]
+                bend = ws[_TRIP, i3, 3]
                 c = (CODE_SHOULDER if shoulder else 0) + (CODE_ELBOW if elbow else 0)
-                c += CODE_WRIST if trip[i3, 3] * vec[9] >= 0.0 else 0
-                c += CODE_BEND if trip[i3, 3] >= 0.0 else 0
+                c += CODE_WRIST if bend * vec[9] >= 0.0 else 0
+                c += CODE_BEND if bend >= 0.0 else 0
                 V[count, 8] = c
                 if trig:
                     _known(V, count, 9, v1, c1, s1)
                     _known(V, count, 12, v2, c2, s2)
                     _known(V, count, 15, v3, c3, s3)
-                    _known(V, count, 18, trip[i3, 0], trip[2 + i3, 0], trip[2 + i3, 1])
-                    _known(V, count, 21, trip[i3, 1], trip[2 + i3, 2], trip[2 + i3, 3])
-                    _known(V, count, 24, trip[i3, 2], cs6[i3, 0], cs6[i3, 1])
+                    _known(V, count, 18, ws[_TRIP, i3, 0], ws[_TRIP, 2 + i3, 0], ws[_TRIP, 2 + i3, 1])
+                    _known(V, count, 21, ws[_TRIP, i3, 1], ws[_TRIP, 2 + i3, 2], ws[_TRIP, 2 + i3, 3])
+                    _known(V, count, 24, ws[_TRIP, i3, 2], ws[_C6, i3, 0], ws[_C6, i3, 1])
                 count += 1
     return count, flags
 
@@ -466,47 +481,40 @@ def _parallel(G, idx, vec, add, Tt, V, P, path, BT, ws, vs):  # pragma: no cover
     nr = G.shape[0] - 1
     ip = idx[nr]
     flags = 0
-    D0 = G[0]
-    D1 = G[1]
-    D2 = G[2]
-    org, y, x = ws[0, 0], ws[0, 1], ws[0, 2]
-    pair, F, H, T = ws[2], ws[4], ws[5], ws[6]
+    T = ws[6]
     v, q = vs[3], vs[4]
+    o0 = Tt[0, 3]
+    o1 = Tt[1, 3]
+    o2 = Tt[2, 3]
     if nr == 3:
-        # the origin of the last revolute joint's frame: org = p_t − R_t · D_3.Rᵀ · D_3.p
-        D3 = G[3]
-        for r in range(3):
-            acc = 0.0
-            for m in range(3):
-                t = D3[0, m] * D3[0, 3] + D3[1, m] * D3[1, 3] + D3[2, m] * D3[2, 3]
-                acc += Tt[r, m] * t
-            org[r] = Tt[r, 3] - acc
-    else:
-        for r in range(3):
-            org[r] = Tt[r, 3]
-    _inv_apply(D0, org, y)
-    for r in range(3):
-        x[r] = G[2, r, 3]
-    k, f = _planar(D1, x, y, pair)
+        # the origin of the last revolute joint's frame: org = p_t − R_t · D_3.Rᵀ · D_3.p (D = G)
+        t0 = G[3, 0, 0] * G[3, 0, 3] + G[3, 1, 0] * G[3, 1, 3] + G[3, 2, 0] * G[3, 2, 3]
+        t1 = G[3, 0, 1] * G[3, 0, 3] + G[3, 1, 1] * G[3, 1, 3] + G[3, 2, 1] * G[3, 2, 3]
+        t2 = G[3, 0, 2] * G[3, 0, 3] + G[3, 1, 2] * G[3, 1, 3] + G[3, 2, 2] * G[3, 2, 3]
+        o0 -= 0.0 + Tt[0, 0] * t0 + Tt[0, 1] * t1 + Tt[0, 2] * t2
+        o1 -= 0.0 + Tt[1, 0] * t0 + Tt[1, 1] * t1 + Tt[1, 2] * t2
+        o2 -= 0.0 + Tt[2, 0] * t0 + Tt[2, 1] * t1 + Tt[2, 2] * t2
+    y0, y1, _ = _inv_apply(G, 0, o0, o1, o2)
+    k, f = _planar(G, 1, G[2, 0, 3], G[2, 1, 3], y0, y1, ws, _PAIR)
     flags |= f
     count = 0
     for j in range(k):
         for a in range(n):
             v[a] = 0.0
-        v[idx[0]] = pair[j, 0]
-        v[idx[1]] = pair[j, 1]
+        v[idx[0]] = ws[_PAIR, j, 0]
+        v[idx[1]] = ws[_PAIR, j, 1]
         if nr == 3:
-            _mrz_cs(D0, pair[2 + j, 2], pair[2 + j, 3], F)
-            _mm(F, D1, H)
-            _mrz_cs(H, pair[2 + j, 0], pair[2 + j, 1], F)
-            _mm(F, D2, H)
+            _mrz_cs(G, 0, ws[_PAIR, 2 + j, 2], ws[_PAIR, 2 + j, 3], ws, _F)
+            _mm(ws, _F, G, 1, ws, _H)
+            _mrz_cs(ws, _H, ws[_PAIR, 2 + j, 0], ws[_PAIR, 2 + j, 1], ws, _F)
+            _mm(ws, _F, G, 2, ws, _H)
             # Rz(v3) = Hᵀ · R_t · D_3ᵀ
             n00 = 0.0
             n10 = 0.0
             for m in range(3):
                 t0 = Tt[m, 0] * G[3, 0, 0] + Tt[m, 1] * G[3, 0, 1] + Tt[m, 2] * G[3, 0, 2]
-                n00 += H[m, 0] * t0
-                n10 += H[m, 1] * t0
+                n00 += ws[_H, m, 0] * t0
+                n10 += ws[_H, m, 1] * t0
             v[idx[2]] = math.atan2(n10, n00)
         if ip >= 0:
             # the prismatic joint moves the tool along the common axis: its value from two fk evaluations
@@ -526,7 +534,7 @@ def _parallel(G, idx, vec, add, Tt, V, P, path, BT, ws, vs):  # pragma: no cover
             v[ip] = ((Tt[0, 3] - d0) * e0 + (Tt[1, 3] - d1) * e1 + (Tt[2, 3] - d2) * e2) / ee
         for a in range(n):
             V[count, a] = v[a]
-        V[count, n + 2] = CODE_WRIST if pair[j, 2] * vec[6] >= 0.0 else 0
+        V[count, n + 2] = CODE_WRIST if ws[_PAIR, j, 2] * vec[6] >= 0.0 else 0
         count += 1
     return count, flags
 
@@ -539,24 +547,26 @@ def _cartesian(G, vec, add, Tt, qref, V, P, path, BT, ws, vs):  # pragma: no cov
     n = add.shape[0]
     flags = 0
     p0, q = ws[0, 0], vs[3]
-    T, wr, F, H, Q, D = ws[2], ws[3], ws[4], ws[5], ws[6], ws[10]
+    T, D = ws[_PAIR], ws[_F2]
     for a in range(4):
         for b in range(4):
-            F[a, b] = 1.0 if a == b else 0.0
+            ws[_F, a, b] = 1.0 if a == b else 0.0
     for j in range(4):
-        _mm(F, G[j], H)
-        F[:, :] = H
+        _mm(ws, _F, G, j, ws, _H)
+        for a in range(4):
+            for b in range(4):
+                ws[_F, a, b] = ws[_H, a, b]
     # F: joint 4's frame before its motion (prismatic joints at v = 0; they do not rotate it)
-    _wrist_target(F, Tt, G[n], Q)
+    _wrist_target(ws, _F, Tt, G, n, ws, _Q)
     if n == 4:
         k = 1
-        wr[0, 0] = math.atan2(Q[1, 0], Q[0, 0])
+        ws[_TRIP, 0, 0] = math.atan2(ws[_Q, 1, 0], ws[_Q, 0, 0])
     else:
-        k, flags = _wrist(Q, G[4], G[5], qref[3] + add[3], wr, ws[7], ws[8], ws[9])
+        k, flags = _wrist(ws, _Q, G, qref[3] + add[3], _TRIP, _M, _N, _C6)
     count = 0
     for j in range(k):
         for a in range(3, n):
-            q[a] = wr[j, a - 3] - add[a]
+            q[a] = ws[_TRIP, j, a - 3] - add[a]
         for a in range(3):
             q[a] = -add[a]
         _fk_into(P, path, BT, q, T)
@@ -594,8 +604,8 @@ def _cartesian(G, vec, add, Tt, qref, V, P, path, BT, ws, vs):  # pragma: no cov
             D[2, c] = s2
             V[count, c] = dc / det
         for a in range(3, n):
-            V[count, a] = wr[j, a - 3]
-        V[count, n + 2] = CODE_WRIST if (n == 6 and wr[j, 3] * vec[9] >= 0.0) else 0
+            V[count, a] = ws[_TRIP, j, a - 3]
+        V[count, n + 2] = CODE_WRIST if (n == 6 and ws[_TRIP, j, 3] * vec[9] >= 0.0) else 0
         count += 1
     return count, flags
 
@@ -605,32 +615,13 @@ def solve_all(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out
     """Every closed-form root of target Tt (4, 4) into out (MAX_ROOTS, n + 3): q (n,) [rad | m] (revolute values in
     (-π, π]), position error [m], rotation error [rad] over the rows of w (6,), the configuration code (CODE_* bits).
     qref (n,) fixes a free joint at a singular pose. verify False leaves the errors at 0 (a caller that verifies only
-    the root it picks saves an fk a root). Returns (count, flags). roots_into with a workspace of its own."""
+    the root it picks saves an fk a root). Returns (count, flags). roots_into with a workspace of its own, then the
+    fk check of each root."""
     ws = np.empty((WS + path.shape[0] + 1, 4, 4))
     vs = np.empty((NV, 16))
-    return roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out, ws, vs)
-
-
-@njit(cache=True, inline="always")
-def roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, out, ws, vs):  # pragma: no cover
-    """solve_all into out (MAX_ROOTS, n + 3+) with the workspace ws (WS + k + 1, 4, 4), vs (NV, 16) (module
-    docstring). Nothing is allocated. An out of 4n + 3 columns or more also gets each root's known angles: out[i,
-    n + 3 + 3j : n + 6 + 3j] = (v, cos v, sin v), the value of coordinate j's joint variable whose cos and sin the
-    finder has (to a few units in the last place, from its own terms: _roots, _diff_cs), or NaN where it has none
-    (fk_resume's C: an fk at the root's q takes them where its joint value has v's bits, instead of calling cos and
-    sin); else out's other columns are not written."""
+    count, flags = roots_into(kind, G, idx, vec, add, rev, P, path, BT, Tt, qref, out, ws, vs)
     n = add.shape[0]
-    if kind == SPHERICAL:
-        count, flags = _spherical(G, vec, add, Tt, qref, out, ws)
-    elif kind == PARALLEL:
-        count, flags = _parallel(G, idx, vec, add, Tt, out, P, path, BT, ws, vs)
-    else:
-        count, flags = _cartesian(G, vec, add, Tt, qref, out, P, path, BT, ws, vs)
     known = out.shape[1] >= 4 * n + 3
-    if known and kind != SPHERICAL:
-        for i in range(count):
-            for j in range(n):
-                out[i, n + 3 + 3 * j] = math.nan
     T = ws[0]
     e = vs[0]
     q = vs[1]
@@ -638,19 +629,44 @@ def roots_into(kind, G, idx, vec, add, rev, P, path, BT, w, Tt, qref, verify, ou
     qv[0] = 0.0  # fk_resume holds no frames yet
     W = ws[WS:]
     for i in range(count):
-        for a in range(n):
-            qa = out[i, a] - add[a]
-            q[a] = _wrap(qa) if rev[a] else qa
-            out[i, a] = q[a]
         pe = 0.0
         re = 0.0
         if verify:
+            for a in range(n):
+                q[a] = out[i, a]
             # the two wrist solutions of an arm pose share joints 1-3; the finder's cos and sin are reused
             fk_resume(P, path, BT, q, W, qv, T, out, i if known else -1, n + 3)
             _log_err(Tt, T, e)
             pe, re, _ = _norms(e, w)
         out[i, n] = pe
         out[i, n + 1] = re
+    return count, flags
+
+
+@njit(cache=True, inline="always")
+def roots_into(kind, G, idx, vec, add, rev, P, path, BT, Tt, qref, out, ws, vs):  # pragma: no cover - compiled
+    """The roots of solve_all into out (MAX_ROOTS, n + 3+): q (revolute values wrapped into (-π, π]) and the
+    configuration code in column n + 2 (the errors are not written), with the workspace ws (WS + k + 1, 4, 4),
+    vs (NV, 16) (module docstring). Nothing is allocated and no view made. An out of 4n + 3 columns or more also
+    gets each root's known angles: out[i, n + 3 + 3j : n + 6 + 3j] = (v, cos v, sin v), the value of coordinate j's
+    joint variable whose cos and sin the finder has (to a few units in the last place, from its own terms: _roots,
+    _diff_cs), or NaN where it has none (fk_resume's C: an fk at the root's q takes them where its joint value has
+    v's bits, instead of calling cos and sin); else out's other columns are not written."""
+    n = add.shape[0]
+    if kind == SPHERICAL:
+        count, flags = _spherical(G, vec, add, Tt, qref, out, ws)
+    elif kind == PARALLEL:
+        count, flags = _parallel(G, idx, vec, add, Tt, out, P, path, BT, ws, vs)
+    else:
+        count, flags = _cartesian(G, vec, add, Tt, qref, out, P, path, BT, ws, vs)
+    if out.shape[1] >= 4 * n + 3 and kind != SPHERICAL:
+        for i in range(count):
+            for j in range(n):
+                out[i, n + 3 + 3 * j] = math.nan
+    for i in range(count):
+        for a in range(n):
+            qa = out[i, a] - add[a]
+            out[i, a] = _wrap(qa) if rev[a] else qa
     return count, flags
 
 
@@ -661,23 +677,17 @@ def code_of(kind, G, idx, vec, add, Tt, q):  # pragma: no cover - compiled
     values, without solving. Equal to the code of q's root wherever no tested sign is within rounding of 0 (a
     singular pose, where the configuration is not defined)."""
     if kind == SPHERICAL:
-        v = np.empty((4, 3))
-        w1 = v[0]
-        x = v[1]
-        _centres(G, vec, Tt, w1, x, v[2], v[3])
-        shoulder = _shoulder(vec, w1, q[0] + add[0])[2]
-        elbow = (_elbow(G[2], x, q[2] + add[2])[2] * vec[6] >= 0.0) == shoulder
-        bend = _bend(G[4], G[5], q[4] + add[4])[2]
+        w0, w1, _, x0, x1, _ = _centres(G, vec, Tt)
+        shoulder = _shoulder(vec, w0, w1, q[0] + add[0])[2]
+        elbow = (_elbow(G, 2, x0, x1, q[2] + add[2])[2] * vec[6] >= 0.0) == shoulder
+        bend = _bend(G, q[4] + add[4])[2]
         code = (CODE_SHOULDER if shoulder else 0) + (CODE_ELBOW if elbow else 0)
         code += CODE_WRIST if bend * vec[9] >= 0.0 else 0
         return code + (CODE_BEND if bend >= 0.0 else 0)
     if kind == PARALLEL:
-        x = np.empty(3)
-        for r in range(3):
-            x[r] = G[2, r, 3]
-        return CODE_WRIST if _elbow(G[1], x, q[idx[1]] + add[idx[1]])[2] * vec[6] >= 0.0 else 0
+        return CODE_WRIST if _elbow(G, 1, G[2, 0, 3], G[2, 1, 3], q[idx[1]] + add[idx[1]])[2] * vec[6] >= 0.0 else 0
     if add.shape[0] == 6:  # a Cartesian arm's 3-axis wrist
-        return CODE_WRIST if _bend(G[4], G[5], q[4] + add[4])[2] * vec[9] >= 0.0 else 0
+        return CODE_WRIST if _bend(G, q[4] + add[4])[2] * vec[9] >= 0.0 else 0
     return 0
 
 

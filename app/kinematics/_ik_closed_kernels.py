@@ -44,9 +44,11 @@ NARROW = 6.0  # [rad] a revolute range at most this wide (2π − 0.28) holds on
 _TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _unpack(F, Ix):  # pragma: no cover - compiled
-    """The arrays packed in F and Ix (module docstring): (S, S_polish, vec, add, L, G, P, BT, idx, rev, path)."""
+    """The arrays packed in F and Ix (module docstring): (S, S_polish, vec, add, L, G, P, BT, idx, rev, path).
+    Inlined: a caller's view that dies in the block it was made in costs nothing (numba prunes its reference
+    counts there), so S (read once) and S_polish (used only to polish) cost nothing in _all."""
     n = Ix[0]
     m = Ix[2]
     j = Ix[3]
@@ -82,8 +84,8 @@ def _residual(P, path, BT, Tt, w, q, W, qv, T, e):  # pragma: no cover - compile
 
 
 @njit(cache=True)
-def _turns(buf, i, L, base, cnt):  # pragma: no cover - compiled
-    """base (n,), cnt (n,) <- per coordinate of x = buf[i, :n] (n = L's rows) the lowest value ≡ x modulo 2π inside
+def _turns(buf, i, L, base, b, cnt):  # pragma: no cover - compiled
+    """base[b] (n,), cnt (n+,) <- per coordinate of x = buf[i, :n] (n = L's rows) the lowest value ≡ x modulo 2π inside
     its limits and how many such values there are (a revolute joint with finite limits; others: x itself, 1 inside
     the limits, 0 outside); returns the number of combinations, at most MAX_EXPANDED. (The row by its index: a view
     of it costs numba a reference count, an atomic increment and decrement, more than this loop's arithmetic.)
@@ -107,7 +109,7 @@ def _turns(buf, i, L, base, cnt):  # pragma: no cover - compiled
                     c += 1
         elif L[j, 2] == 2.0 or lo <= x <= hi:
             c = 1
-        base[j] = first
+        base[b, j] = first
         cnt[j] = c
         total = min(total * c, MAX_EXPANDED)
     return total
@@ -194,8 +196,10 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     K.MAX_ROOTS · (the most representatives a root can have) + K.MAX_ROOTS rows (ik_analytic.kernel_pack's rows).
     Four allocations a call (buf, the workspace ws and vs, iv): the root finders and fk write into
     the workspace (_ik_analytic_kernels' module docstring), where they used to allocate ~40 arrays of their own. The
-    loops make no views (rows by index, q copied): each view costs numba a reference count (an atomic increment and
-    decrement); numba's were ~21% of this kernel's time (docs/benchmarks.md).
+    loops make no views (rows by index, q copied), and only the arrays that the called kernels take are views, made
+    once (iv's three parts by offset, the polish's and _limit_break's rows where they are used): each view costs
+    numba a reference count (an atomic increment and decrement, ~20% of this kernel's samples on 2026-12-18 with
+    ~45 views a call, docs/benchmarks.md).
     """
     bad = _finite_target(Tt, ref)
     if bad != 0:
@@ -211,31 +215,27 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
     rows = buf[nr:]
     ws = np.empty((K.WS + path.shape[0] + 1, 4, 4))
     vs = np.empty((K.NV, 16))
-    k, flags = K.roots_into(Ix[1], G, idx, vec, add, rev, P, path, BT, w, Tt, ref, False, rows, ws, vs)  # checked below
+    k, flags = K.roots_into(Ix[1], G, idx, vec, add, rev, P, path, BT, Tt, ref, rows, ws, vs)  # checked below
     T = ws[0]  # the root finders' workspace is free again
     e = vs[0]
     q = vs[1]
     qv = vs[2]
     qv[0] = 0.0  # fk_resume holds no frames yet
-    base = vs[3]
-    polished = vs[4]  # n + NI <= 11 entries
-    lim = vs[5]  # _limit_break's
     W = ws[K.WS :]
-    iv = np.empty((3, nr), dtype=np.int64)
-    cnt = iv[0]
-    digit = iv[1]
-    order = iv[2]
+    iv = np.empty(3 * nr, dtype=np.int64)  # the count of each coordinate's values (_turns), its digit, the order
+    dg = nr  # digit a at iv[dg + a]
+    od = 2 * nr  # the order at iv[od:]
     k_in = 0
     k_out = 0
     for i in range(k):
         ri = nr + i  # the root's row in buf
-        total = _turns(buf, ri, L, base, cnt)
+        total = _turns(buf, ri, L, vs, 3, iv)  # the lowest values into vs[3]
         outside = total == 0  # then the root itself is verified once, and kept apart
         for a in range(n):
-            digit[a] = 0
+            iv[dg + a] = 0
         for _ in range(max(total, 1)):
             for a in range(n):
-                q[a] = buf[ri, a] if outside else min(max(base[a] + _TWO_PI * digit[a], L[a, 0]), L[a, 1])
+                q[a] = buf[ri, a] if outside else min(max(vs[3, a] + _TWO_PI * iv[dg + a], L[a, 0]), L[a, 1])
             # each representative verified at its own q (a 2π shift changes fk by rounding); those of one root
             # share their first joints, and the two wrist solutions of an arm pose their first three. _residual's
             # work written out: a call of it passed ten arrays, each reference counted (an atomic increment and
@@ -250,12 +250,14 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
                     buf[cap + k_out, n] = pe
                     buf[cap + k_out, n + 1] = re
                     buf[cap + k_out, n + 2] = buf[ri, n + 2]
+                    lim = vs[5]
                     _limit_break(q, L, lim)
                     for a in range(3):
                         buf[cap + k_out, n + 4 + a] = lim[a]
                     k_out += 1
                 continue
             if not (pe <= tol and re <= tol):
+                polished = vs[4]  # n + NI <= 11 entries
                 _solve_core(P, path, BT, L, Tt, Sp, q, q, polished)
                 pe = polished[n]
                 re = polished[n + 1]
@@ -266,10 +268,10 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
                 ok = True
             a = n - 1  # the next combination: the last coordinate fastest
             while a >= 0:
-                digit[a] += 1
-                if digit[a] < cnt[a]:
+                iv[dg + a] += 1
+                if iv[dg + a] < iv[a]:
                     break
-                digit[a] = 0
+                iv[dg + a] = 0
                 a -= 1
             if not ok or k_in >= cap or _dup(q, buf, 0, k_in, rev, False):
                 continue
@@ -285,10 +287,10 @@ def _all(F, Ix, Tt, ref, out):  # pragma: no cover - compiled
         for a in range(n):
             s += (buf[r, a] - ref[a]) ** 2
         buf[r, n + 3] = math.sqrt(s)
-    _order(buf, 0, n + 3, k_in, order, 0)
-    _order(buf, cap, n + 3, k_out, order, k_in)
+    _order(buf, 0, n + 3, k_in, iv, od)
+    _order(buf, cap, n + 3, k_out, iv, od + k_in)
     for i in range(k_in + k_out):
-        r = order[i] if i < k_in else cap + order[i]
+        r = iv[od + i] if i < k_in else cap + iv[od + i]
         for a in range(n + 7):
             out[i, a] = buf[r, a]
     return k_in, k_out, flags

@@ -51,13 +51,13 @@ def test_turns_keeps_x_inside_a_narrow_range_as_the_formula_does() -> None:
     # the kernel on one row of each kind: narrow inside / outside, wide, a prismatic joint, a free joint
     L = np.array([[-2.79, 2.79, 0, 1], [-0.79, 3.93, 0, 1], [-4.64, 4.64, 1, 1], [-0.5, 0.5, 0, 0], [0, 0, 2, 1.0]])
     buf = np.array([[-0.0, -3.0, -3.1, 0.2, 7.0]])
-    base = np.empty(5)
+    base = np.empty((2, 5))
     cnt = np.empty(5)
     with _jit.interpreted():
-        total = C._turns(buf, 0, L, base, cnt)
-    assert [bits(x) for x in base[:2]] == [bits(0.0), bits(-3.0 + TWO_PI)]  # -3.0 < -0.79: its representative
+        total = C._turns(buf, 0, L, base, 1, cnt)
+    assert [bits(x) for x in base[1, :2]] == [bits(0.0), bits(-3.0 + TWO_PI)]  # -3.0 < -0.79: its representative
     assert cnt.tolist() == [1, 1, 2, 1, 1] and total == 2
-    assert base[2] == -3.1 and base[3] == 0.2 and base[4] == 7.0
+    assert base[1, 2] == -3.1 and base[1, 3] == 0.2 and base[1, 4] == 7.0
 
 
 def test_limit_break_leaves_x_inside_a_narrow_range_as_the_formula_does() -> None:
