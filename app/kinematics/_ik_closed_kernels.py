@@ -119,12 +119,15 @@ def _turns(buf, i, L, base, b, cnt):  # pragma: no cover - compiled
 def _dup(q, buf, lo, k, rev, wrap):  # pragma: no cover - compiled
     """Whether q (n+,) equals one of the rows buf[lo : lo + k] within SAME on each of its first n coordinates
     (n = rev's length; revolute ones modulo 2π when wrap). One call a candidate, reading buf in place: a view of a
-    row and a call for each pair cost more than the comparison (numba counts the references of every view)."""
+    row and a call for each pair cost more than the comparison (numba counts the references of every view). A
+    difference |d| <= 3 is not wrapped: there (d + π) mod 2π − π is d but for rounding (d + π lies in [0.14, 6.15]),
+    so it is above SAME exactly when d is (but within 1e-15 of SAME), and the float modulo (numba's fmod, ~1.4% of a
+    Puma call's samples) is skipped: closed_form 4.74-4.84 -> 4.69-4.72 µs (docs/benchmarks.md, session 9)."""
     for o in range(lo, lo + k):
         same = True
         for j in range(rev.shape[0]):
             d = q[j] - buf[o, j]
-            if wrap and rev[j]:
+            if wrap and rev[j] and abs(d) > 3.0:  # below 3 the wrap leaves |d| as it is, but for rounding
                 d = (d + math.pi) % _TWO_PI - math.pi
             if abs(d) > SAME:
                 same = False

@@ -1,6 +1,7 @@
 """The closed form's shortcuts give what the work they skip would give (issue #21, the per-call cost).
 
-_wrap, _turns and _limit_break skip a division where the formula is known to leave x as it is (x + 0.0 for _turns).
+_wrap, _turns and _limit_break skip a division where the formula is known to leave x as it is (x + 0.0 for _turns),
+_dup the wrap of a difference that it leaves as it is but for rounding.
 Each claim is checked against the skipped formula written out here, on the values where the shortcut applies and at
 the edges of that range (the proofs are in the kernels' docstrings), and the kernels against examples of each case.
 """
@@ -76,3 +77,23 @@ def test_limit_break_leaves_x_inside_a_narrow_range_as_the_formula_does() -> Non
     with _jit.interpreted():
         C._limit_break(np.array([2.0, 3.5 - TWO_PI, 0.5]), L, out)
     assert out[0] == -1.0  # the second joint's representative 3.5 is inside
+
+
+def test_dup_decides_a_small_difference_as_the_wrapped_one() -> None:
+    """|d| <= 3: the wrapped difference (d + π) mod 2π − π is d to 1e-15, so it is above SAME exactly when d is, for
+    every d not within 1e-15 of ±SAME; _dup compares such a d without the modulo, and wraps larger ones."""
+    rng = np.random.default_rng(5)
+    d = np.concatenate([rng.uniform(-3.0, 3.0, 20000), rng.uniform(-1e-6, 1e-6, 2000), [3.0, -3.0, 0.0, -0.0]])
+    d = np.concatenate([d, [C.SAME + 2e-15, -C.SAME - 2e-15, C.SAME - 2e-15, -(C.SAME - 2e-15)]])
+    for x in d.tolist():
+        w = (x + math.pi) % TWO_PI - math.pi
+        assert abs(w - x) <= 1e-15
+        if abs(abs(x) - C.SAME) > 1e-15:
+            assert (abs(w) > C.SAME) == (abs(x) > C.SAME)
+    rev = np.array([1, 1, 0])
+    rows = np.array([[0.1, 3.1, 0.2], [0.1, -3.1 + 1e-8, 0.2]])
+    with _jit.interpreted():
+        assert C._dup(np.array([0.1, 3.1 + 5e-8, 0.2]), rows, 0, 1, rev, True)  # |d| small: no wrap needed
+        assert C._dup(np.array([0.1, 3.1 + 1e-8 - TWO_PI, 0.2]), rows, 0, 1, rev, True)  # |d| ~2π: wrapped
+        assert not C._dup(np.array([0.1, 3.1 + 1e-8 - TWO_PI, 0.2]), rows, 0, 1, rev, False)
+        assert not C._dup(np.array([0.1, 0.5, 0.2]), rows, 0, 2, rev, True)
