@@ -365,6 +365,37 @@ def _outside(q, L):  # pragma: no cover - compiled
     return far
 
 
+@njit(cache=True, inline="always")
+def _wrist_flip(P, path, q, qf):  # pragma: no cover - compiled
+    """qf (n,) <- q with the chain's last three motions at the wrist's other solution, (v4 + π, −v5, v6 + π) in their
+    joint values v = mult · q + offset: the same tool pose where they are revolute joints whose axes meet, axis 5
+    perpendicular to axes 4 and 6 (a spherical wrist; Craig, Introduction to Robotics, 3rd ed., §4.7, the PUMA 560's
+    flipped wrist), another pose elsewhere (the caller compares the two). Returns False, qf not made, when there are
+    fewer than three motions, a prismatic one among the last three, or two of them driven by one coordinate.
+
+    Measured 2026-12-18 (an experiment copy of the kernel, cold, 10,000 targets, seeds 0-3): of the Puma 560's free
+    attempts given up near a solution outside the limits (seed 1), q5 (±100°) was outside in 48% and q4 (-110°..170°)
+    in 39%; the flip brings such a q4 inside. The kernel's LM-iteration p99 / mean, seeds 0-3: Puma 68 / 66 / 67 / 62
+    -> 55 / 56 / 59 / 54, 12.7 -> 11.6; Stanford 28 / 29 / 29 / 29 -> 26 / 25 / 25 / 26, 8.9 -> 8.65; all solved. Arms
+    without free attempts (UR5, FANUC, Panda) never reach it; the cost test (at most twice the attempt's) counted the
+    same at 1.5 and 4 in the experiment copy."""
+    k = path.shape[0]
+    if k < 3:
+        return False
+    i4, i5, i6 = path[k - 3], path[k - 2], path[k - 1]
+    j4, j5, j6 = int(P[i4, 25]), int(P[i5, 25]), int(P[i6, 25])
+    if P[i4, 24] > 0.5 or P[i5, 24] > 0.5 or P[i6, 24] > 0.5 or j4 == j5 or j5 == j6 or j4 == j6:
+        return False
+    if P[i4, 26] == 0.0 or P[i5, 26] == 0.0 or P[i6, 26] == 0.0:
+        return False
+    for j in range(q.shape[0]):
+        qf[j] = q[j]
+    qf[j4] += math.pi / P[i4, 26]
+    qf[j5] = -qf[j5] - 2.0 * P[i5, 27] / P[i5, 26]
+    qf[j6] += math.pi / P[i6, 26]
+    return True
+
+
 @njit(cache=True)
 def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, stall, free):  # pragma: no cover
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping,
@@ -401,33 +432,38 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
     ring[0] = cost
     moved = True  # the point moved since JᵀWJ and JᵀWe were formed (after a rejected step they still hold)
     scale = 1.0
+    flip = 0  # 1: the next trial point qn is the wrist's other solution of q, not a step (below); 2: it was tried
     while it < max_iter:
         it += 1
-        # the linear algebra with n a constant for the common sizes: its loops unroll (see _factor)
-        if n == 6:
-            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, 6)
-        elif n == 7:
-            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, 7)
-        else:
-            scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, n)
-        moved = False
-        # Far from the solution a Gauss–Newton step can swing a joint by radians into another basin of the error;
-        # capping the largest joint step keeps the attempt near its start (fewer stalls at limits, measured).
-        big = 0.0
-        for j in range(n):
-            big = max(big, abs(dq[j]))
-        cap = _STEP_MAX / big if big > _STEP_MAX else 1.0
-        for j in range(n):
-            qn[j] = q[j] + cap * dq[j]
-        # If this step is rejected, the next λ is mu · cap, not mu · mean(diag JᵀWJ): the schedule was tuned with it,
-        # and the mean diagonal there lost a Panda target of 10,000 and moved the iteration p99 both ways
-        # (2026-12-18: Stanford 53 / 54 -> 53 / 53, Panda 110 / 114 -> 105 / 113, Puma 110 / 116 -> 113 / 118).
-        scale = cap
-        _project(qn, L, free)
+        if flip != 1:
+            # the linear algebra with n a constant for the common sizes: its loops unroll (see _factor)
+            if n == 6:
+                scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, 6)
+            elif n == 7:
+                scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, 7)
+            else:
+                scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, n)
+            moved = False
+            # Far from the solution a Gauss–Newton step can swing a joint by radians into another basin of the error;
+            # capping the largest joint step keeps the attempt near its start (fewer stalls at limits, measured).
+            big = 0.0
+            for j in range(n):
+                big = max(big, abs(dq[j]))
+            cap = _STEP_MAX / big if big > _STEP_MAX else 1.0
+            for j in range(n):
+                qn[j] = q[j] + cap * dq[j]
+            # If this step is rejected, the next λ is mu · cap, not mu · mean(diag JᵀWJ): the schedule was tuned with
+            # it, and the mean diagonal there lost a Panda target of 10,000 and moved the iteration p99 both ways
+            # (2026-12-18: Stanford 53 / 54 -> 53 / 53, Panda 110 / 114 -> 105 / 113, Puma 110 / 116 -> 113 / 118).
+            scale = cap
+            _project(qn, L, free)
         _pose(C, P, path, qn, T, axes, orig)
         _log_err(Tt, T, en)
         pe_n, re_n, cost_n = _norms(en, w)
-        if cost_n < cost:
+        # the flipped wrist is the same pose, to rounding, where the three joints are a spherical wrist
+        if cost_n < cost or (flip == 1 and cost_n <= 2.0 * cost):
+            if flip == 1:
+                flip = 2
             for j in range(n):
                 q[j] = qn[j]
             _jacobian_cols(P, path, T, axes, orig, J)  # only at an accepted point: a rejected step needs no J
@@ -438,9 +474,15 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
             if pe <= tol and re <= tol:
                 return it, True
             if free and cost < _OUT_COST and _outside(q, L) > _OUT_MARGIN:
-                return it, False  # a free attempt nearing a solution that no turn by 2π brings inside the limits
+                # A free attempt nearing a solution that no turn by 2π brings inside the limits: given up, unless the
+                # wrist's other solution of the same pose lies inside them (once an attempt): the next trial point.
+                if flip != 0 or not _wrist_flip(P, path, q, qn) or _outside(qn, L) > _OUT_MARGIN:
+                    return it, False
+                flip = 1
             mu = max(mu * _MU_DOWN, _MU_MIN)
         else:
+            if flip == 1:
+                return it, False  # another pose: the three joints are not a spherical wrist
             mu *= _MU_UP
             if mu > _MU_MAX:
                 return it, False  # a local minimum (or a tol below what float64 can reach)

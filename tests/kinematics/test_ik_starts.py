@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.kinematics import Robot, fk
+from app.kinematics import Robot, _ik_kernels, fk
+from app.kinematics.fk import packed
 from app.kinematics.ik import START_TABLE, IKResult, _limits, _start_table, ik
 from app.kinematics.transforms import rotation_log
 from app.robotfile import load_robot
@@ -135,7 +136,8 @@ def test_cold_tail_of_the_puma_through_the_numerical_solver() -> None:
     # attempt 80.0% -> 79.0%, p99 79 -> 104 iterations (the 4th largest of 400; on 10,000 targets, seeds 0 / 1,
     # 110 / 116 -> 85 / 91, 99.99% -> 100% solved); a free attempt nearing a solution outside the limits given up:
     # p99 76 (10,000 targets: 76 / 80); _MU_UP 10 and _OUT_MARGIN 0.05: first attempt 79.0% -> 80.0%, p99 76 (10,000
-    # targets: 68 / 66)
+    # targets: 68 / 66); the wrist flipped where a free attempt nears a solution outside the limits (_wrist_flip):
+    # first attempt 87.25%, p99 59 (10,000 targets: 55 / 56)
     check_cold_tail(robot("puma560.yaml"), 0.76, 110, "numerical")
 
 
@@ -151,6 +153,22 @@ def test_a_target_near_several_limits_is_found_free_of_them() -> None:
     assert np.abs(fk(r, res.q)[:3, 3] - t[:3, 3]).max() <= 1e-9
     assert np.abs(rotation_log(fk(r, res.q)[:3, :3] @ t[:3, :3].T)).max() <= 1e-9
     assert r.within_limits(res.q)
+
+
+@pytest.mark.parametrize(("name", "spherical"), [("puma560.yaml", True), ("stanford.yaml", True), ("ur5.yaml", False)])
+def test_the_wrist_flip_is_the_same_pose_only_on_a_spherical_wrist(name: str, spherical: bool) -> None:
+    # _wrist_flip's (v4 + π, −v5, v6 + π): the wrist's other solution where the last three axes meet (the Puma's and
+    # the Stanford arm's, Craig 3rd ed. §4.7), another pose on the UR5 (its wrist axes do not meet); checked with fk.
+    r = robot(name)
+    P, path, _ = packed(r)
+    lo = np.where(np.isfinite(r.qlim[:, 0]), r.qlim[:, 0], -math.pi)
+    hi = np.where(np.isfinite(r.qlim[:, 1]), r.qlim[:, 1], math.pi)
+    for q in np.random.default_rng(4).uniform(lo, hi, size=(20, r.n)):
+        qf = np.empty(r.n)
+        assert _ik_kernels._wrist_flip(P, path, q, qf)
+        np.testing.assert_array_equal(qf[:3], q[:3])
+        moved = np.abs(fk(r, qf) - fk(r, q)).max()
+        assert moved <= 1e-12 if spherical else moved > 1e-3
 
 
 def test_a_solve_without_restarts_stays_inside_the_limits() -> None:
