@@ -65,6 +65,9 @@ FLAG_NEAR = 2  # no real root, but only by rounding: the numerical solver should
 FLAG_SHOULDER = 4  # the wrist centre on axis 1 (or the 2R's point on its first axis): q1 free, taken from q_ref
 FLAG_WRIST = 8  # axis 6 along axis 4: q4 + q6 fixed, q4 taken from q_ref
 FLAG_ELBOW = 16  # a double root of the elbow (the arm stretched or folded)
+FLAG_SHOULDER_EDGE = 32  # a double root of q1: the wrist centre as near axis 1 as a shoulder offset lets it
+_DOUBLE = 64  # _roots: a double root, or two within _TWIN of each other; its caller names the singularity
+_TWIN = 1e-7  # [rad] roots φ ± a with sin a below this are one double root (rounding alone gives ~1e-8 there)
 _CLAMP = 1e-9  # relative excess of |C| treated as a double root
 _PROOF = 1e-7  # relative excess of |C| that proves no root
 _TINY = 1e-12
@@ -94,11 +97,12 @@ def _roots(A, B, C):  # pragma: no cover - compiled
         if excess > _CLAMP:
             return 0, FLAG_BEYOND if excess > _PROOF else FLAG_NEAR, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         if c > 0:
-            return 1, FLAG_ELBOW, phi, 0.0, cp, sp, 0.0, 0.0
-        return 1, FLAG_ELBOW, phi + math.pi, 0.0, -cp, -sp, 0.0, 0.0
+            return 1, _DOUBLE, phi, 0.0, cp, sp, 0.0, 0.0
+        return 1, _DOUBLE, phi + math.pi, 0.0, -cp, -sp, 0.0, 0.0
     a = math.acos(c)
     sa = math.sqrt((1.0 - c) * (1.0 + c))
-    return 2, 0, phi + a, phi - a, cp * c - sp * sa, sp * c + cp * sa, cp * c + sp * sa, sp * c - cp * sa
+    twin = _DOUBLE if sa <= _TWIN else 0
+    return 2, twin, phi + a, phi - a, cp * c - sp * sa, sp * c + cp * sa, cp * c + sp * sa, sp * c - cp * sa
 
 
 @njit(cache=True, inline="always")
@@ -204,7 +208,7 @@ def _planar(K, k, x0, x1, y0, y1, R, o):  # pragma: no cover - compiled
         R[o, 2 + j, 0] = c
         R[o, 2 + j, 1] = s
         R[o, 2 + j, 2], R[o, 2 + j, 3] = _diff_cs(y0, y1, ry, g0, g1, v_a)
-    return n, flags
+    return n, (flags ^ _DOUBLE) | FLAG_ELBOW if flags & _DOUBLE else flags  # the elbow's double root: stretched
 
 
 @njit(cache=True, inline="always")
@@ -243,6 +247,7 @@ def _wrist(ws, Q, G, v4_ref, o, M, N, C6):  # pragma: no cover - compiled
     g1 = ws[Q, 1, 2]
     g2 = ws[Q, 2, 2]
     k, flags, t0, t1, c0, s0, c1, s1 = _roots(m2 - um * u2, x2, g2 - um * u2)
+    flags &= ~_DOUBLE  # v5's double root is axis 6 along axis 4: the wrist singularity, found from g below
     if k <= 0:
         return 0, flags
     gxy = math.sqrt(g0 * g0 + g1 * g1)
@@ -408,7 +413,7 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     B = n0 * w1 - n1 * w0
     C = kz + n0 * G[1, 0, 3] + n1 * G[1, 1, 3] + n2 * G[1, 2, 3] - n2 * w2
     k1, f, t0, t1, ca, sa, cb, sb = _roots(A, B, C)
-    flags |= f
+    flags |= (f ^ _DOUBLE) | FLAG_SHOULDER_EDGE if f & _DOUBLE else f
     if k1 == -1:
         flags |= FLAG_SHOULDER
         k1 = 1

@@ -349,10 +349,15 @@ def limit_text(robot: Robot, j: int, x: float, bound: float) -> str:
 
 _FLAG_TEXT = (
     (K.FLAG_SHOULDER, "shoulder", "shoulder singular (the wrist centre on axis 1): q1 taken from the reference"),
+    (
+        K.FLAG_SHOULDER_EDGE,
+        "shoulder",
+        "shoulder singular (the wrist centre as near axis 1 as the shoulder offset allows): lefty and righty meet",
+    ),
     (K.FLAG_WRIST, "wrist", "wrist singular (axis 6 along axis 4): q4 taken from the reference, q4 + q6 fixed"),
-    (K.FLAG_ELBOW, "elbow", "elbow singular (the arm stretched or folded): one elbow solution"),
+    (K.FLAG_ELBOW, "elbow", "elbow singular (the arm stretched or folded): elbow up and elbow down meet"),
 )
-_SINGULAR = K.FLAG_SHOULDER | K.FLAG_WRIST | K.FLAG_ELBOW
+_SINGULAR = K.FLAG_SHOULDER | K.FLAG_SHOULDER_EDGE | K.FLAG_WRIST | K.FLAG_ELBOW
 
 
 @lru_cache(maxsize=64)

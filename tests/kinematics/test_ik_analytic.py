@@ -246,6 +246,33 @@ def test_wrist_singular_target_is_a_finite_set_with_a_warning() -> None:
         assert np.all(np.isfinite(s.q)) and max(residual(r, s.q, T)) <= TOL
     res = ik(r, T, q0=q)
     assert res.success
+    # only the wrist is singular there: v5's double root is no elbow's (it was named one on 24 of 200 such targets)
+    for q in np.random.default_rng(5).uniform(r.qlim[:, 0], r.qlim[:, 1], size=(60, 6)):
+        q[4] = 0.0
+        assert ik_solutions(r, fk(r, q), q_current=q).singular == ("wrist",)
+
+
+def test_shoulder_singular_target_on_an_arm_with_a_shoulder_offset() -> None:
+    # The Puma's wrist centre is never on axis 1: it stays d3 = 0.15005 m to the side of it. At that distance exactly
+    # (the centre straight above the shoulder, seen along the offset) q1's two roots meet: lefty = righty.
+    r = robot("puma560.yaml")
+    g = detect(r)
+    assert g is not None and np.allclose(r.base, np.eye(4))  # axis 1 is the world z axis
+    R = fk(r, np.radians([0.0, 10.0, 20.0, 30.0, 40.0, 50.0]))[:3, :3]
+    w_tool = (np.linalg.inv(g.C[6]) @ np.append(g.w6, 1.0))[:3]  # the wrist centre in the tool frame
+    for beta, z in ((0.5, 0.3), (2.0, -0.4), (-1.0, 0.6)):
+        T = np.eye(4)
+        T[:3, :3] = R
+        T[:3, 3] = np.array([0.15005 * math.cos(beta), 0.15005 * math.sin(beta), z]) - R @ w_tool
+        sols = ik_solutions(r, T)
+        assert sols.singular == ("shoulder",)
+        assert any("lefty and righty meet" in w for w in sols.warnings)
+        every = [*sols, *sols.outside_limits]
+        assert 0 < len(every) <= 16
+        for s in every:
+            assert np.all(np.isfinite(s.q)) and max(residual(r, s.q, T)) <= TOL
+        if len(sols):
+            assert ik(r, T).success
 
 
 def test_shoulder_singular_target_is_a_finite_set_with_a_warning() -> None:
@@ -265,6 +292,22 @@ def test_shoulder_singular_target_is_a_finite_set_with_a_warning() -> None:
     for s in sols:
         assert np.all(np.isfinite(s.q)) and max(residual(r, s.q, T)) <= TOL
         assert s.q[0] == pytest.approx(math.radians(25.0)) or abs(s.q[0] - math.radians(25.0)) == pytest.approx(math.pi)
+
+
+def test_elbow_singular_target_is_named() -> None:
+    # stretched exactly: the planar 2R at q2 = 0 (links along one line), the Puma with its forearm (a3, d4) in line
+    # with the upper arm, q3 = -90° + atan(a3 / d4) (hand derivation from its DH table)
+    two = planar(2)
+    sols = ik_solutions(two, fk(two, np.array([0.3, 0.0])))
+    assert sols.singular == ("elbow",) and len(sols) == 1
+    r = robot("puma560.yaml")
+    q = np.array([0.4, 0.3, math.radians(-90.0) + math.atan2(0.0203, 0.4318), 0.2, 0.5, 0.1])
+    T = fk(r, q)
+    sols = ik_solutions(r, T, q_current=q)
+    assert sols.singular == ("elbow",) and any("elbow up and elbow down meet" in w for w in sols.warnings)
+    assert min(np.max(np.abs(s.q - q)) for s in sols) <= 1e-6  # a double root: q to about √eps
+    for s in sols:
+        assert np.all(np.isfinite(s.q)) and max(residual(r, s.q, T)) <= TOL
 
 
 def test_beyond_reach_only_when_proved() -> None:
