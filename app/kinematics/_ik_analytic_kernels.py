@@ -75,13 +75,16 @@ _ORTHO = 1e-14  # _wrist's flip: axes orthogonal / along each other to this (0.0
 
 
 @njit(cache=True, inline="always")
-def _roots(A, B, C):  # pragma: no cover - compiled
+def _roots(A, B, C, S):  # pragma: no cover - compiled
     """Roots θ of A·cos θ + B·sin θ = C with their cos and sin: (count, flags, θ0, θ1, cos θ0, sin θ0, cos θ1,
     sin θ1); count -1 when A = B = 0 = C (any θ), unused entries 0. θ = φ ± a with φ = atan2(B, A), a = acos(C/R)
     (R = √(A² + B²)), and the cos and sin come from the equation's terms, not from θ: cos φ = A/R, sin φ = B/R,
     cos a = C/R, sin a = √((1 − C/R)(1 + C/R)) (that product, not 1 − (C/R)², keeps sin a accurate near a double
-    root), so cos θ = cos φ cos a ∓ sin φ sin a and so on. They are cos θ and sin θ to a few units in the last place
-    (θ itself is rounded once more), which is all the fk checks that take them need (roots_into)."""
+    root; a itself is atan2(sin a, cos a)), so cos θ = cos φ cos a ∓ sin φ sin a and so on. They are cos θ and
+    sin θ to a few units in the last place (θ itself is rounded once more), which is all the fk checks that take
+    them need (roots_into). S: R·sin a from other terms of the caller's problem (>= 0), or -1 when it has none.
+    Near a double root C/R holds only ~eps/a of a (its distance from 1 is a²/2, known to eps), so a caller that
+    knows sin a otherwise passes it: the classic wrist's |sin v5| is the target axis' xy length."""
     R = math.sqrt(A * A + B * B)
     scale = max(R, abs(C), 1.0)
     if R <= _TINY * scale:
@@ -92,15 +95,17 @@ def _roots(A, B, C):  # pragma: no cover - compiled
     phi = math.atan2(B, A)
     cp = A / R
     sp = B / R
-    if abs(c) > 1.0:
+    if S >= 0.0:
+        c = max(-1.0, min(1.0, c))
+    elif abs(c) > 1.0:
         excess = (abs(c) - 1.0) * R / scale
         if excess > _CLAMP:
             return 0, FLAG_BEYOND if excess > _PROOF else FLAG_NEAR, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         if c > 0:
             return 1, _DOUBLE, phi, 0.0, cp, sp, 0.0, 0.0
         return 1, _DOUBLE, phi + math.pi, 0.0, -cp, -sp, 0.0, 0.0
-    a = math.acos(c)
-    sa = math.sqrt((1.0 - c) * (1.0 + c))
+    sa = min(S / R, 1.0) if S >= 0.0 else math.sqrt((1.0 - c) * (1.0 + c))
+    a = math.atan2(sa, c)  # θ's bits and the pair's are of one a
     twin = _DOUBLE if sa <= _TWIN else 0
     return 2, twin, phi + a, phi - a, cp * c - sp * sa, sp * c + cp * sa, cp * c + sp * sa, sp * c - cp * sa
 
@@ -193,7 +198,7 @@ def _planar(K, k, x0, x1, y0, y1, R, o):  # pragma: no cover - compiled
     A = 2.0 * (p0 * u10 + p1 * u11)
     B = 2.0 * (p0 * u20 + p1 * u21)
     C = y0 * y0 + y1 * y1 - p0 * p0 - p1 * p1 - x0 * x0 - x1 * x1
-    n, flags, t0, t1, c0, s0, c1, s1 = _roots(A, B, C)
+    n, flags, t0, t1, c0, s0, c1, s1 = _roots(A, B, C, -1.0)
     if n <= 0:
         return 0, flags  # n = -1 needs zero-length links, which detection rules out
     ay = math.atan2(y1, y0)
@@ -246,13 +251,16 @@ def _wrist(ws, Q, G, v4_ref, o, M, N, C6):  # pragma: no cover - compiled
     g0 = ws[Q, 0, 2]
     g1 = ws[Q, 1, 2]
     g2 = ws[Q, 2, 2]
-    k, flags, t0, t1, c0, s0, c1, s1 = _roots(m2 - um * u2, x2, g2 - um * u2)
+    gxy = math.sqrt(g0 * g0 + g1 * g1)
+    classic = abs(u2) <= _ORTHO and abs(m0) <= _ORTHO and abs(m1) <= _ORTHO
+    # the classic wrist's |sin v5| is gxy: from g2 alone a v5 of 4e-6 came 1e-10 rad off, and q4, q6 6e-8 (a FANUC
+    # target, whose own q was then not among its solutions to 1e-9)
+    k, flags, t0, t1, c0, s0, c1, s1 = _roots(m2 - um * u2, x2, g2 - um * u2, gxy if classic else -1.0)
     flags &= ~_DOUBLE  # v5's double root is axis 6 along axis 4: the wrist singularity, found from g below
     if k <= 0:
         return 0, flags
-    gxy = math.sqrt(g0 * g0 + g1 * g1)
     ag = math.atan2(g1, g0) if gxy > 1e-12 else 0.0  # axis 6's azimuth in the target: the same for both roots
-    flip = gxy > 1e-9 and abs(u2) <= _ORTHO and abs(m0) <= _ORTHO and abs(m1) <= _ORTHO
+    flip = gxy > 1e-9 and classic
     for j in range(k):
         v5, c5, s5 = (t0, c0, s0) if j == 0 else (t1, c1, s1)
         h0, h1, bend = _bend_cs(G, c5, s5)
@@ -412,7 +420,7 @@ def _spherical(G, vec, add, Tt, qref, V, ws):  # pragma: no cover - compiled
     A = n0 * w0 + n1 * w1
     B = n0 * w1 - n1 * w0
     C = kz + n0 * G[1, 0, 3] + n1 * G[1, 1, 3] + n2 * G[1, 2, 3] - n2 * w2
-    k1, f, t0, t1, ca, sa, cb, sb = _roots(A, B, C)
+    k1, f, t0, t1, ca, sa, cb, sb = _roots(A, B, C, -1.0)
     flags |= (f ^ _DOUBLE) | FLAG_SHOULDER_EDGE if f & _DOUBLE else f
     if k1 == -1:
         flags |= FLAG_SHOULDER

@@ -252,6 +252,21 @@ def test_wrist_singular_target_is_a_finite_set_with_a_warning() -> None:
         assert ik_solutions(r, fk(r, q), q_current=q).singular == ("wrist",)
 
 
+def test_near_a_wrist_singularity_every_root_is_exact() -> None:
+    # q5 a few µrad from the singularity: cos q5 alone holds q5 only to ~eps/|q5| (1e-10 rad off at 4e-6), and q4, q6
+    # inherit that divided by |q5| again; the classic wrist's |sin q5| is the target axis' xy length, exact
+    r = robot("puma560.yaml")
+    rng = np.random.default_rng(8)
+    for q5 in (4e-6, -3e-5, 2e-4):
+        q = rng.uniform(r.qlim[:, 0], r.qlim[:, 1])
+        q[4] = q5
+        T = fk(r, q)
+        sols = ik_solutions(r, T, q_current=q)
+        assert min(np.max(np.abs(s.q - q)) for s in sols) <= TOL
+        for s in (*sols, *sols.outside_limits):
+            assert max(residual(r, s.q, T)) <= 1e-13
+
+
 def test_shoulder_singular_target_on_an_arm_with_a_shoulder_offset() -> None:
     # The Puma's wrist centre is never on axis 1: it stays d3 = 0.15005 m to the side of it. At that distance exactly
     # (the centre straight above the shoulder, seen along the offset) q1's two roots meet: lefty = righty.
