@@ -63,9 +63,26 @@ _STALL_DROP = 0.8
 # targets within ~1e-5 of converging, or that needed over 100 restarts (1 Stanford, 3 Panda of 10,000).
 _STALL_SHORT = 3
 _STALL_FAR = 1e-8
-# A solve whose best attempt failed with a cost below _NEAR (errors below ~1e-5 m | rad) continues from that point
-# without the stall rule once more (_solve_core).
-_NEAR = 1e-10
+# A solve whose best attempt failed with a cost below _NEAR (errors below ~1e-4 m | rad) continues from that point
+# without the stall rule, for up to _NEAR_ITER iterations from the damping _MU0_NEAR, with geodesic acceleration
+# (_attempt); if that fails too, from the best end point at least _NEAR_APART from it (_solve_core). Such an end
+# point lies in a long curved valley of the cost: near the toolbox Puma560's folded elbow (q3 ≈ 92.7°, the wrist
+# centre ~0.5 mm from joint 2's axis) q2 turns the wrist centre about that axis by a fraction of a millimetre, the
+# wrist making up the orientation, so an attempt crawls along it in steps of ~1e-3 rad. Measured 2026-12-18 (an
+# experiment copy of the kernel, method='numerical', cold, 10,000 targets, q uniform in the toolbox's limits, seeds
+# 1 / 0): verified 99.71 / 99.70% before; the continuation of 100 iterations from 1e-2 rescued 9 of 36; 1,000
+# iterations 30, 1,000 with the acceleration 32 (its iterations 7,730 -> 2,048), from 1e-4 35; _NEAR 1e-10 -> 1e-8
+# and the second end point: 100.00 / 99.99%. The Puma 560 file, Stanford, UR5 never reach it (the same iterations).
+_NEAR = 1e-8
+_NEAR_ITER = 1000
+_MU0_NEAR = 1e-4
+_NEAR_APART = 0.1
+# Geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885, eqs. 13-15) in the near miss's continuation only: the
+# second directional derivative of the error along the step dq by a finite difference of _GEO_H · dq, its correction
+# a = -(JᵀWJ + λI)⁻¹ JᵀW f'' added as dq + a / 2 where 2|a| <= _GEO_ALPHA |dq| (their α = 0.75). It follows the
+# valley's curve; elsewhere it costs a pose an iteration for few iterations saved (see _attempt).
+_GEO_H = 0.1
+_GEO_ALPHA = 0.75
 # A free attempt (_frees_limits) whose cost fell below _OUT_COST (errors of ~3 cm | 0.03 rad) with a coordinate
 # _OUT_MARGIN [rad] outside its limits, no turn by 2π bringing it inside (_outside), is converging to a solution the
 # limits exclude: it is given up there (replayed 2026-12-18, 3,000 targets, seed 1, LM-iteration p99 / mean: Puma 560
@@ -396,6 +413,39 @@ def _wrist_flip(P, path, q, qf):  # pragma: no cover - compiled
     return True
 
 
+@njit(cache=True, inline="always")
+def _accelerate(P, path, C, Tt, w, q, J, e, M, inv, fixed, dq, qn, en, T, axes, orig, f2, a):  # pragma: no cover
+    """dq (n,) <- dq + a / 2, a the geodesic acceleration (the constants' comment above _GEO_H), unless 2|a| >
+    _GEO_ALPHA |dq|. M, inv, fixed: the factor of the step's solve (_step); e (6,) the error at q, J (6, n) its
+    Jacobian. Scratch: qn (n,), en (6,), T, axes, orig (the next trial point's pose overwrites them), f2 (6,), a
+    (n,)."""
+    n = q.shape[0]
+    for j in range(n):
+        qn[j] = q[j] + _GEO_H * dq[j]
+    _pose(C, P, path, qn, T, axes, orig)
+    _log_err(Tt, T, en)
+    # f'' ≈ (2 / h) · ((f(q + h·dq) − f(q)) / h − J·dq), f(q + h·dq) − f(q) = e − en (e is the target minus f)
+    for r in range(6):
+        jd = 0.0
+        for j in range(n):
+            jd += J[r, j] * dq[j]
+        f2[r] = (2.0 / _GEO_H) * ((e[r] - en[r]) / _GEO_H - jd)
+    for j in range(n):
+        s = 0.0
+        for r in range(6):
+            s -= w[r] * J[r, j] * f2[r]
+        qn[j] = s
+    _backsolve(M, inv, qn, fixed, a, n)
+    aa = 0.0
+    vv = 0.0
+    for j in range(n):
+        aa += a[j] * a[j]
+        vv += dq[j] * dq[j]
+    if 4.0 * aa <= _GEO_ALPHA * _GEO_ALPHA * vv:
+        for j in range(n):
+            dq[j] += 0.5 * a[j]
+
+
 @njit(cache=True)
 def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, stall, free):  # pragma: no cover
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping,
@@ -444,6 +494,8 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
             else:
                 scale = _step(J, e, w, A, g, WJ, M, inv, fixed, dq, q, L, free, mu, scale, moved, n)
             moved = False
+            if not stall:
+                _accelerate(P, path, C, Tt, w, q, J, e, M, inv, fixed, dq, qn, en, T, axes, orig, Wv[7, :6], Wv[8, :n])
             # Far from the solution a Gauss–Newton step can swing a joint by radians into another basin of the error;
             # capping the largest joint step keeps the attempt near its start (fewer stalls at limits, measured).
             big = 0.0
@@ -654,7 +706,7 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     q = np.empty(n)
     best = np.empty(n)
     k = path.shape[0]
-    Wv = np.empty((7, max(n, 6)))
+    Wv = np.empty((9, max(n, 6)))
     Wm = _scratch(n, k)
     _merge(P, path, BT, Wm[3])
     fixed = np.zeros(n, dtype=np.bool_)
@@ -699,6 +751,8 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
     _project(q, L, False)
     frees = restarts > 0 and _frees_limits(L, w)  # none for a polish (no restarts)
     best_cost = np.inf
+    apart = np.empty(n)  # the best end point at least _NEAR_APART from best's
+    apart_cost = np.inf
     total = 0
     used = 0
     ok = False
@@ -736,18 +790,28 @@ def _solve_core(P, path, BT, L, Tt, S, q_start, q_ref, out):  # pragma: no cover
                 res[0], res[1], res[2] = _norms(Wv[3, :6], w)
         total += iters
         if ok or res[2] < best_cost:
+            if best_cost < _NEAR and _distance(q, best, L) >= _NEAR_APART:
+                apart_cost = best_cost
+                for j in range(n):
+                    apart[j] = best[j]
             best_cost = res[2]
             for j in range(n):
                 best[j] = q[j]
+        elif res[2] < min(apart_cost, _NEAR) and _distance(q, best, L) >= _NEAR_APART:
+            apart_cost = res[2]
+            for j in range(n):
+                apart[j] = q[j]
         if ok:
             break
-    if not ok and best_cost < _NEAR:
-        # The best attempt ended within ~1e-5 of the target, crawling: the stall rule gave it up, restarts did no
-        # better. Its point is continued without the stall rule (2026-12-18, method='numerical', 10,000 targets,
-        # seed 1: the FANUC's two failures had ended 6e-8 and 1e-6 m away).
+    for again in range(2):
+        # The best attempt ended within ~1e-4 of the target, crawling: the stall rule gave it up, restarts did no
+        # better. Its point is continued without the stall rule, then the best one apart from it (see _NEAR).
+        start = best if again == 0 else apart
+        if ok or (best_cost if again == 0 else apart_cost) >= _NEAR:
+            break
         for j in range(n):
-            q[j] = best[j]
-        iters, ok = _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, _MU0_WARM, np.inf, False, False)
+            q[j] = start[j]
+        iters, ok = _attempt(P, path, L, Tt, w, q, tol, _NEAR_ITER, Wv, Wm, fixed, res, _MU0_NEAR, np.inf, False, False)
         total += iters
         if ok or res[2] < best_cost:
             best_cost = res[2]

@@ -13,7 +13,7 @@ from app.kinematics import Robot, _ik_kernels, fk
 from app.kinematics.fk import packed
 from app.kinematics.ik import START_TABLE, IKResult, _limits, _start_table, ik
 from app.kinematics.transforms import rotation_log
-from app.robotfile import load_robot
+from app.robotfile import load_robot, robot_from_yaml
 
 ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
 NUMERICAL_6 = ("stanford.yaml", "ur5.yaml")  # the 6-joint arms without a closed form
@@ -233,4 +233,48 @@ def test_a_crawling_near_miss_is_continued_without_the_stall_rule() -> None:
         err = fk(r, res.q) - t
         assert np.abs(err[:3, 3]).max() <= 1e-9
         assert np.abs(rotation_log(fk(r, res.q)[:3, :3] @ t[:3, :3].T)).max() <= 1e-9
+        assert r.within_limits(res.q)
+
+
+# The Puma 560 with robotics-toolbox-python's own limits (models/DH/Puma560.py: standard DH, the published Puma 560
+# table; q2 ±110°, q3 ±135°, q4 and q6 ±266°), which include the folded elbow.
+TOOLBOX_PUMA = """
+name: toolbox Puma 560
+units: {length: m, angle: deg}
+convention: standard
+joints:
+  - {name: q1, type: revolute, d: 0, a: 0, alpha: 90, qlim: [-160, 160]}
+  - {name: q2, type: revolute, d: 0, a: 0.4318, alpha: 0, qlim: [-110, 110]}
+  - {name: q3, type: revolute, d: 0.15005, a: 0.0203, alpha: -90, qlim: [-135, 135]}
+  - {name: q4, type: revolute, d: 0.4318, a: 0, alpha: 90, qlim: [-266, 266]}
+  - {name: q5, type: revolute, d: 0, a: 0, alpha: -90, qlim: [-100, 100]}
+  - {name: q6, type: revolute, d: 0, a: 0, alpha: 0, qlim: [-266, 266]}
+"""
+
+
+def test_targets_at_the_folded_elbow_are_solved_numerically() -> None:
+    # Seven of 10,000 random targets of the toolbox's Puma (seed 1, q uniform in its limits; q to 1e-9°) that the
+    # numerical solver missed before 2026-12-18 (ending 2e-9 to 2e-5 m away after 100 restarts): q3 within 2° of the
+    # fold at ≈ 92.7°, where the wrist centre passes ~0.5 mm from joint 2's axis and an attempt crawls along q2. The
+    # near miss's continuation (1,000 iterations with geodesic acceleration, then from a second end point) solves
+    # them; the answers verified here with fk and the limits.
+    r = robot_from_yaml(TOOLBOX_PUMA)
+    q_deg = np.array(
+        [
+            [78.693074461, -101.382025976, 92.626772176, 117.698003623, -91.337840734, 104.742575425],
+            [-158.584118473, 98.507656915, 92.660705235, -225.074965402, -67.184483175, 47.300063526],
+            [-81.477111735, 96.52679538, 92.632762885, 76.747416213, 61.279563903, -9.088616533],
+            [-9.769955015, -50.712231236, 93.631705444, -197.672080484, -6.152580828, 36.978179104],
+            [-83.20753869, 82.721114739, 92.638824718, -161.04296478, 57.852161992, 46.240427944],
+            [-12.338270231, 9.380032653, 92.652337195, -163.144898508, -17.475038341, 159.437318938],
+            [11.008853779, 13.759979961, 90.800875992, -206.137195843, 22.083443695, -194.000965053],
+        ]
+    )
+    for t in fk(r, np.radians(q_deg)):
+        res = ik(r, t, method="numerical")
+        assert isinstance(res, IKResult)
+        assert res.success
+        T = fk(r, res.q)
+        assert np.abs(T[:3, 3] - t[:3, 3]).max() <= 1e-9
+        assert np.abs(rotation_log(T[:3, :3] @ t[:3, :3].T)).max() <= 1e-9
         assert r.within_limits(res.q)
