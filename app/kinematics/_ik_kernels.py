@@ -64,18 +64,24 @@ _STALL_DROP = 0.8
 _STALL_SHORT = 3
 _STALL_FAR = 1e-8
 # A solve whose best attempt failed with a cost below _NEAR (errors below ~1e-4 m | rad) continues from that point
-# without the stall rule, for up to _NEAR_ITER iterations from the damping _MU0_NEAR, with geodesic acceleration
-# (_attempt); if that fails too, from the best end point at least _NEAR_APART from it (_solve_core). Such an end
-# point lies in a long curved valley of the cost: near the toolbox Puma560's folded elbow (q3 ≈ 92.7°, the wrist
-# centre ~0.5 mm from joint 2's axis) q2 turns the wrist centre about that axis by a fraction of a millimetre, the
-# wrist making up the orientation, so an attempt crawls along it in steps of ~1e-3 rad. Measured 2026-12-18 (an
-# experiment copy of the kernel, method='numerical', cold, 10,000 targets, q uniform in the toolbox's limits, seeds
-# 1 / 0): verified 99.71 / 99.70% before; the continuation of 100 iterations from 1e-2 rescued 9 of 36; 1,000
-# iterations 30, 1,000 with the acceleration 32 (its iterations 7,730 -> 2,048), from 1e-4 35; _NEAR 1e-10 -> 1e-8
-# and the second end point: 100.00 / 99.99%. The Puma 560 file, Stanford, UR5 never reach it (the same iterations).
+# without the stall rule, for up to _NEAR_ITER iterations from the damping _MU0_NEAR down to _MU_MIN_NEAR, with
+# geodesic acceleration (_attempt); if that fails too, from the best end point at least _NEAR_APART from it
+# (_solve_core). Such an end point lies in a long curved valley of the cost: near the toolbox Puma560's folded elbow
+# (q3 ≈ 92.7°, the wrist centre ~0.5 mm from joint 2's axis) q2 turns the wrist centre about that axis by a fraction
+# of a millimetre, the wrist making up the orientation, so an attempt crawls along it in steps of ~1e-3 rad; and
+# there the smallest singular value of J is so small that the floor _MU_MIN's damping dominates it. Measured
+# 2026-12-18 (an experiment copy of the kernel, method='numerical', cold, 10,000 targets, q uniform in the toolbox's
+# limits, seeds 1 / 0): verified 99.71 / 99.70% before; the continuation of 100 iterations from 1e-2 rescued 9 of
+# 36; 1,000 iterations 30, 1,000 with the acceleration 32 (its iterations 7,730 -> 2,048), from 1e-4 35; _NEAR 1e-10
+# -> 1e-8 and the second end point: 100.00 / 99.99% (seeds 2 / 3 / 4: 99.98 / 99.94 / 99.96%); the floor 1e-12
+# (1e-14, 1e-16 the same): seeds 0-4 100.00 / 100.00 / 100.00 / 99.97 / 99.99%, the continuations' iterations 4,848
+# -> 913 (seed 1), the same with 200, 300 or 1,000 of them (100: seeds 2-4 99.99 / 99.96 / 99.97%); without the
+# acceleration 99.97 / 99.97 / 99.95 / 99.92 / 99.93%. The Puma 560 file, Stanford, UR5, Panda, SCARA and cartesian
+# never reach it (the same iterations, seed 1); the FANUC's two continued targets (seed 1) need 1329 -> 1293 in all.
 _NEAR = 1e-8
-_NEAR_ITER = 1000
+_NEAR_ITER = 300
 _MU0_NEAR = 1e-4
+_MU_MIN_NEAR = 1e-12
 _NEAR_APART = 0.1
 # Geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885, eqs. 13-15) in the near miss's continuation only: the
 # second directional derivative of the error along the step dq by a finite difference of _GEO_H · dq, its correction
@@ -449,10 +455,11 @@ def _accelerate(P, path, C, Tt, w, q, J, e, M, inv, fixed, dq, qn, en, T, axes, 
 @njit(cache=True)
 def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, stall, free):  # pragma: no cover
     """One Levenberg–Marquardt run from q (n,), updated in place to the best point reached; mu0 the first damping,
-    far the cost above which the short stall window applies (np.inf: never), stall False: no stall rule at all,
-    free True: a free attempt (_frees_limits), the clamped revolute coordinates unbounded.
+    far the cost above which the short stall window applies (np.inf: never), stall False: no stall rule at all, the
+    damping's floor _MU_MIN_NEAR and geodesic acceleration (a near miss's continuation, _NEAR), free True: a free
+    attempt (_frees_limits), the clamped revolute coordinates unbounded.
 
-    Scratch, allocated once per target: Wv (7, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
+    Scratch, allocated once per target: Wv (9, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
     _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
 
     No geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885): its probe (one more pose, rotation log and
@@ -477,6 +484,7 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
         return 0, True
     _jacobian_cols(P, path, T, axes, orig, J)
     mu = mu0
+    floor = _MU_MIN if stall else _MU_MIN_NEAR  # a near miss's continuation (see _NEAR)
     it = 0
     ring = Wv[5, :_STALL_WINDOW]  # ring[it % _STALL_WINDOW]: the cost after iteration it (0: at the start)
     ring[0] = cost
@@ -531,7 +539,7 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
                 if flip != 0 or not _wrist_flip(P, path, q, qn) or _outside(qn, L) > _OUT_MARGIN:
                     return it, False
                 flip = 1
-            mu = max(mu * _MU_DOWN, _MU_MIN)
+            mu = max(mu * _MU_DOWN, floor)
         else:
             if flip == 1:
                 return it, False  # another pose: the three joints are not a spherical wrist

@@ -256,7 +256,7 @@ def test_targets_at_the_folded_elbow_are_solved_numerically() -> None:
     # Seven of 10,000 random targets of the toolbox's Puma (seed 1, q uniform in its limits; q to 1e-9°) that the
     # numerical solver missed before 2026-12-18 (ending 2e-9 to 2e-5 m away after 100 restarts): q3 within 2° of the
     # fold at ≈ 92.7°, where the wrist centre passes ~0.5 mm from joint 2's axis and an attempt crawls along q2. The
-    # near miss's continuation (1,000 iterations with geodesic acceleration, then from a second end point) solves
+    # near miss's continuation (geodesic acceleration, a lower damping floor, then from a second end point) solves
     # them; the answers verified here with fk and the limits.
     r = robot_from_yaml(TOOLBOX_PUMA)
     q_deg = np.array(
