@@ -25,6 +25,9 @@ FLAGS = [
 ]
 
 
+PANEL_MARGIN = 24  # [px] the control panel's frame left of its scrolling column
+
+
 def require_chromium() -> None:
     """Skip when Chromium is missing on a developer machine; in CI (CI=true) a missing browser is a failure."""
     if not Path(CHROMIUM).exists():
@@ -54,12 +57,17 @@ def chromium_page(user_data_dir: Path, width: int = 1280, height: int = 800) -> 
 
 
 def canvas_pixels(page: Any) -> np.ndarray:
-    """The 3D canvas as an (H, W, 3) uint8 array, from a screenshot of its bounding box."""
+    """The 3D canvas left of the control panel as an (H, W, 3) uint8 array, from a screenshot of that box. The canvas
+    spans the whole page and the panel is drawn over its right edge: a panel that scrolled (Playwright scrolls an
+    element into view to click it) or redrew its text changed the "canvas" as much as a ghost robot did."""
     import imageio.v3 as iio
 
     # a page screenshot clipped to the box: an element screenshot first waits for two animation frames with the same
     # box, which a software-rendered scene on a loaded machine may not give within the timeout
     box = page.locator("canvas").first.bounding_box()
+    panel = page.locator(".mantine-ScrollArea-viewport").first.bounding_box()
+    if panel is not None and box["x"] < panel["x"] - PANEL_MARGIN < box["x"] + box["width"]:
+        box = {**box, "width": panel["x"] - PANEL_MARGIN - box["x"]}
     png = page.screenshot(clip=box)
     return np.asarray(iio.imread(io.BytesIO(png)))[..., :3]
 
