@@ -67,7 +67,7 @@ FLAG_WRIST = 8  # axis 6 along axis 4: q4 + q6 fixed, q4 taken from q_ref
 FLAG_ELBOW = 16  # a double root of the elbow (the arm stretched or folded)
 FLAG_SHOULDER_EDGE = 32  # a double root of q1: the wrist centre as near axis 1 as a shoulder offset lets it
 _DOUBLE = 64  # _roots: a double root, or two within _TWIN of each other; its caller names the singularity
-_TWIN = 1e-7  # [rad] roots φ ± a with sin a below this are one double root (rounding alone gives ~1e-8 there)
+_TWIN = 1e-7  # [rad] roots φ ± a with sin a below this are flagged _DOUBLE, both returned (rounding: ~1e-8 there)
 _CLAMP = 1e-9  # relative excess of |C| treated as a double root
 _PROOF = 1e-7  # relative excess of |C| that proves no root
 _TINY = 1e-12
@@ -82,7 +82,8 @@ def _roots(A, B, C, S):  # pragma: no cover - compiled
     cos a = C/R, sin a = √((1 − C/R)(1 + C/R)) (that product, not 1 − (C/R)², keeps sin a accurate near a double
     root; a itself is atan2(sin a, cos a)), so cos θ = cos φ cos a ∓ sin φ sin a and so on. They are cos θ and
     sin θ to a few units in the last place (θ itself is rounded once more), which is all the fk checks that take
-    them need (roots_into). S: R·sin a from other terms of the caller's problem (>= 0), or -1 when it has none.
+    them need (roots_into). flags: FLAG_BEYOND / FLAG_NEAR with no root, _DOUBLE with a double root (clamped: one
+    θ) or two within _TWIN. S: R·sin a from other terms of the caller's problem (>= 0), or -1 when it has none.
     Near a double root C/R holds only ~eps/a of a (its distance from 1 is a²/2, known to eps), so a caller that
     knows sin a otherwise passes it: the classic wrist's |sin v5| is the target axis' xy length."""
     R = math.sqrt(A * A + B * B)

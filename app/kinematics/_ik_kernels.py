@@ -462,11 +462,11 @@ def _attempt(P, path, L, Tt, w, q, tol, max_iter, Wv, Wm, fixed, res, mu0, far, 
     Scratch, allocated once per target: Wv (9, max(n, 6)) vectors, Wm the tuple from _scratch (its C already
     _merge'd), fixed (n,). res (3,) <- position error, rotation error, cost at q. Returns (iterations, converged).
 
-    No geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885): its probe (one more pose, rotation log and
-    back-substitution, ~0.8 µs, in 86% of the iterations) cost about half an iteration again and saved few
-    iterations (2026-12-17, the iterations of every attempt from 40 starts on 1,000 targets, replayed with the stall
-    rule: mean / p99 per target Stanford 12.0 / 70 with it, 12.2 / 69 without, UR5 14.0 / 77 and 14.8 / 84, Panda
-    17.2 / 158 and 19.0 / 187).
+    No geodesic acceleration in an ordinary attempt, only in a near miss's continuation (stall False, _NEAR): its
+    probe (one more pose, rotation log and back-substitution, ~0.8 µs, in 86% of the iterations) cost about half an
+    iteration again and saved few iterations (2026-12-17, the iterations of every attempt from 40 starts on 1,000
+    targets, replayed with the stall rule: mean / p99 per target Stanford 12.0 / 70 with it, 12.2 / 69 without, UR5
+    14.0 / 77 and 14.8 / 84, Panda 17.2 / 158 and 19.0 / 187).
     """
     n = q.shape[0]
     T, WJ, J, C, axes, orig, A, M = Wm
